@@ -1,0 +1,164 @@
+"""Quadrature rules that turn a continuous Jacobi kernel into FIR taps (SPEC §4).
+
+All rules work in window coordinates: ``tau in [0, 1]`` with ``tau = 0`` the newest
+sample. A kernel is described by :class:`KernelSpec`: the weight exponents
+``(kappa, mu)`` and the polynomial part ``p(tau)`` (``Q(tau) = w(tau) p(tau)``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy import linalg, special
+
+from .moments import legendre_design, legendre_targets
+from .polynomials import log_weight
+
+RULES: tuple[str, ...] = ("trapezoidal", "midpoint", "simpson", "product", "exact")
+
+
+@dataclass(frozen=True)
+class KernelSpec:
+    """Continuous kernel ``Q(tau) = (1 - tau)^mu tau^kappa p(tau)`` on ``[0, 1]``.
+
+    ``log_poly_terms(tau)`` returns ``(log_scale, values)`` with ``p(tau) =
+    sum_i exp(log_scale[i] + log w(tau)) * values[i]`` so that huge constants and tiny
+    weights are combined in log space.
+    """
+
+    kappa: float
+    mu: float
+    log_scale: NDArray[np.float64]
+    poly_terms: Callable[[NDArray[np.float64]], NDArray[np.float64]]
+
+    def __call__(self, tau: ArrayLike) -> NDArray[np.float64]:
+        """Kernel values ``Q(tau)``."""
+        t = np.asarray(tau, dtype=float)
+        lw = log_weight(t, self.mu, self.kappa)
+        vals = self.poly_terms(t)  # shape (terms,) + t.shape
+        with np.errstate(over="ignore", invalid="ignore"):
+            expo = np.exp(self.log_scale.reshape((-1,) + (1,) * t.ndim) + lw)
+            return np.asarray(np.sum(expo * vals, axis=0))
+
+
+def tap_positions(n_intervals: int, rule: str) -> NDArray[np.float64]:
+    """Window positions ``tau_k`` (0 = newest) of the samples each tap multiplies."""
+    if rule == "midpoint":
+        return (np.arange(n_intervals) + 0.5) / n_intervals
+    return np.arange(n_intervals + 1) / n_intervals
+
+
+def fit_weights(positions: NDArray[np.float64], half_width: float, mu: float,
+                kappa: float) -> NDArray[np.float64]:
+    """Sample weights of the kernel's weight ``(1 - tau)^mu tau^kappa``, scaled to max 1.
+
+    ``w(tau_k)`` at interior positions; at a window end (``tau = 0`` or ``1``), where
+    ``w`` vanishes or is singular, its mean over the half cell ``[0, hw]`` (or
+    ``[1 - hw, 1]``), from the incomplete beta function. So the weights are finite and
+    positive for every ``kappa, mu > -1``, and all equal for ``kappa = mu = 0`` (then the
+    weighted fit is the Savitzky–Golay filter).
+    """
+    lw = log_weight(positions, mu, kappa)
+    ends = (positions == 0.0) | (positions == 1.0)
+    if np.any(ends):
+        log_beta = special.betaln(kappa + 1, mu + 1)
+        at0 = positions == 0.0
+        at1 = positions == 1.0
+        lw[at0] = (log_beta + np.log(special.betainc(kappa + 1, mu + 1, half_width))
+                   - np.log(half_width))
+        lw[at1] = (log_beta + np.log(special.betainc(mu + 1, kappa + 1, half_width))
+                   - np.log(half_width))
+    return np.asarray(np.exp(lw - lw.max()))
+
+
+def weighted_fit_taps(weights: NDArray[np.float64], order: int, degree: int,
+                      lags: ArrayLike, fs: float) -> NDArray[np.float64]:
+    """Taps of the weighted least-squares polynomial differentiator.
+
+    For each ``lag`` (samples before the newest sample), the taps of the ``order``-th
+    derivative at that instant of the degree-``degree`` polynomial fitted to the window
+    with sample weights ``weights`` (``weights[0]`` on the newest sample). They satisfy
+    the discrete moment conditions up to ``degree`` exactly; among all taps that do, they
+    are the closest to any kernel of the form ``weights * polynomial`` in the
+    ``1/weights``-weighted norm. Computed through a QR factorization of the weighted
+    Legendre design (never a raw Vandermonde solve). Returns shape ``(len(lags), ntaps)``.
+    """
+    ntaps = weights.size
+    sw = np.sqrt(weights)
+    basis = legendre_design(ntaps, degree) * sw[:, None]
+    qmat, rmat = linalg.qr(basis, mode="economic", check_finite=False)
+    rhs = legendre_targets(order, degree, lags, ntaps, fs)  # (nlags, degree+1)
+    coef = linalg.solve_triangular(rmat, rhs.T, trans="T", check_finite=False)
+    return np.asarray(((qmat * sw[:, None]) @ coef).T)
+
+
+def newton_cotes_weights(n_intervals: int, rule: str) -> NDArray[np.float64]:
+    """Weights ``c_k`` of ``integral_0^1 f ≈ sum_k c_k f(tau_k)`` for the sampled rules."""
+    if rule == "trapezoidal":
+        c = np.ones(n_intervals + 1)
+        c[[0, -1]] = 0.5
+    elif rule == "simpson":
+        c = np.ones(n_intervals + 1)
+        c[1:-1:2], c[2:-1:2] = 4.0, 2.0
+        c /= 3.0
+    elif rule == "midpoint":
+        c = np.ones(n_intervals)
+    else:  # pragma: no cover - guarded by the caller
+        raise ValueError(f"rule {rule!r} has no Newton-Cotes weights")
+    return c / n_intervals
+
+
+_GAUSS_NODES = 24
+
+
+def product_integration_taps(kernel: KernelSpec, n_intervals: int) -> NDArray[np.float64]:
+    """``h_k = integral_0^1 Q(tau) phi_k(tau) dtau`` with hat functions ``phi_k`` at ``k/N``.
+
+    Exact integration of the weight against the piecewise-linear interpolant of the samples:
+    interior cells by Gauss–Legendre, the two end cells by Gauss–Jacobi with the end's
+    exponent, so singular weights (``-1 < kappa or mu < 0``) give finite taps.
+    """
+    n = n_intervals
+    m = _GAUSS_NODES
+    h = np.zeros(n + 1)
+    if n == 1:
+        x, wq = special.roots_jacobi(m, kernel.mu, kernel.kappa)
+        tau = (x + 1) / 2
+        poly = _poly_only(kernel, tau) * wq / 2 ** (kernel.mu + kernel.kappa + 1)
+        h[0], h[1] = np.sum(poly * (1 - tau)), np.sum(poly * tau)
+        return h
+    # interior cells [j, j+1]/N, j = 1 .. N-2, Gauss–Legendre
+    x, wq = special.roots_legendre(m)
+    u = (x + 1) / 2  # position inside a cell
+    if n > 2:
+        j = np.arange(1, n - 1)
+        tau = (j[:, None] + u[None, :]) / n
+        vals = kernel(tau) * (wq / 2 / n)[None, :]
+        np.add.at(h, j, np.sum(vals * (1 - u)[None, :], axis=1))
+        np.add.at(h, j + 1, np.sum(vals * u[None, :], axis=1))
+    # first cell [0, 1/N]: weight tau^kappa handled by Gauss–Jacobi
+    xj, wj = special.roots_jacobi(m, 0.0, kernel.kappa)
+    uj = (xj + 1) / 2
+    tau = uj / n
+    smooth = _poly_only(kernel, tau) * (1 - tau) ** kernel.mu
+    vals = smooth * wj / 2 ** (kernel.kappa + 1) * n ** (-kernel.kappa - 1)
+    h[0] += np.sum(vals * (1 - uj))
+    h[1] += np.sum(vals * uj)
+    # last cell [(N-1)/N, 1]: weight (1 - tau)^mu
+    xj, wj = special.roots_jacobi(m, kernel.mu, 0.0)
+    uj = (xj + 1) / 2
+    tau = (n - 1 + uj) / n
+    smooth = _poly_only(kernel, tau) * tau ** kernel.kappa
+    vals = smooth * wj / 2 ** (kernel.mu + 1) * n ** (-kernel.mu - 1)
+    h[n - 1] += np.sum(vals * (1 - uj))
+    h[n] += np.sum(vals * uj)
+    return h
+
+
+def _poly_only(kernel: KernelSpec, tau: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``p(tau)`` with the constants, without the weight (only for moderate exponents)."""
+    vals = kernel.poly_terms(tau)
+    return np.asarray(np.sum(np.exp(kernel.log_scale)[:, None] * vals, axis=0))

@@ -1,0 +1,369 @@
+"""The filter protocol every consumer relies on, and its FIR implementation.
+
+Alignment convention (used everywhere in the project): the output sample ``y[i]``
+of :meth:`Filter.apply` estimates ``x^(order)`` at the instant ``t_i - delay``,
+where ``t_i`` is the time of input sample ``i`` and ``delay`` is in seconds.
+A causal filter uses samples up to ``i``; a filter with ``lead > 0`` (central
+differentiators) also uses ``lead`` future samples, ``i + 1 .. i + lead``.
+"""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _validation as check
+from ._convolution import valid_convolve
+from .moments import exactness_degree as _exactness_degree
+
+if TYPE_CHECKING:
+    import control
+    from scipy import signal as _signal
+
+    from .frequency import FrequencyResponse
+
+Edges = Literal["nan", "shrink", "trim"]
+EDGE_MODES: tuple[str, ...] = ("nan", "shrink", "trim")
+
+#: ``edge_kernel(lags)`` returns taps (one row per lag, in samples before the newest sample
+#: of a full window) that estimate the same derivative with the same exactness degree.
+EdgeKernel = Callable[[NDArray[Any]], NDArray[np.float64]]
+
+
+class TrimmedEstimate(NamedTuple):
+    """Result of ``apply(..., edges="trim")``: only samples with a complete window.
+
+    Attributes
+    ----------
+    t : ndarray
+        Instants (s, with the first input sample at ``t = 0``) that ``y`` estimates,
+        i.e. ``index / fs - delay``.
+    y : ndarray
+        The estimates; the time axis has length ``len(t)``.
+    samples : ndarray
+        Output sample indices ``i`` kept (as in ``apply(x)[..., samples]``).
+    """
+
+    t: NDArray[np.float64]
+    y: NDArray[Any]
+    samples: NDArray[np.intp]
+
+
+class Filter(abc.ABC):
+    """Protocol of every filter of the project (FIR, IIR, zero-phase comparators).
+
+    Subclasses implement :attr:`fs`, :attr:`order`, :attr:`delay`, :meth:`apply`,
+    :meth:`stream` and :meth:`response`; analysis methods are shared.
+    """
+
+    @property
+    @abc.abstractmethod
+    def fs(self) -> float:
+        """Sampling rate in Hz."""
+
+    @property
+    @abc.abstractmethod
+    def order(self) -> int:
+        """Derivative order ``n`` estimated (``0`` for a smoothing filter)."""
+
+    @property
+    @abc.abstractmethod
+    def delay(self) -> float:
+        """Seconds between an output sample's time stamp and the instant it estimates."""
+
+    @abc.abstractmethod
+    def apply(self, x: ArrayLike, axis: int = -1, edges: Edges = "nan") -> Any:
+        """Filter ``x`` along ``axis``; see the concrete class."""
+
+    @abc.abstractmethod
+    def stream(self, axis: int = -1) -> Any:
+        """Return a stateful object that filters chunk by chunk (``push``)."""
+
+    @abc.abstractmethod
+    def response(self, f_hz: ArrayLike) -> NDArray[np.complex128]:
+        """Complex frequency response, as applied (output aligned as :meth:`apply`)."""
+
+    @property
+    def name(self) -> str:
+        """Short human-readable label used in plots and tables."""
+        return type(self).__name__
+
+    def frequency_response(self, f_hz: ArrayLike) -> FrequencyResponse:
+        """Frequency response on ``f_hz`` (Hz) as a :class:`~jacobidiff.FrequencyResponse`.
+
+        ``.complex`` is ``H(e^{j 2 pi f / fs})`` of the filter as applied: for a filter
+        with ``lead`` future samples the factor ``e^{+j w lead Ts}`` is included, so a
+        central differentiator is zero-phase (real for even orders, imaginary for odd).
+        """
+        from .frequency import FrequencyResponse
+
+        f = np.asarray(f_hz, dtype=float)
+        return FrequencyResponse(f_hz=f, complex=self.response(f), fs=self.fs,
+                                 order=self.order, delay=self.delay, label=self.name)
+
+
+@dataclass(frozen=True, eq=False)
+class FIRFilter(Filter):
+    """A finite impulse response filter with known alignment and exactness.
+
+    Parameters
+    ----------
+    taps : array_like
+        Coefficients in scipy ``lfilter`` order: ``y[i] = sum_k taps[k] x[i + lead - k]``.
+        Real or complex.
+    fs : float
+        Sampling rate in Hz.
+    order : int
+        Derivative order ``n`` the filter estimates.
+    delay : float
+        Seconds between output time stamp ``t_i`` and the instant it estimates
+        (``t_i - delay``). May be a fraction of a sample, zero, or negative.
+    lead : int, default 0
+        Number of future samples used (``0`` for causal filters).
+    exactness_degree : int, optional
+        Largest polynomial degree reproduced exactly. Computed from the taps (moment
+        conditions at ``tol=1e-9``) when not given.
+    edge_kernel : callable, optional
+        Provides boundary kernels for ``edges="shrink"``; designs of this package set it.
+    label : str, optional
+        Name used in plots and tables.
+    """
+
+    taps: NDArray[Any]
+    fs_hz: float
+    derivative_order: int
+    delay_s: float
+    lead: int = 0
+    degree: int | None = None
+    edge_kernel: EdgeKernel | None = None
+    label: str | None = None
+
+    def __init__(self, taps: ArrayLike, fs: float, order: int, delay: float, *, lead: int = 0,
+                 exactness_degree: int | None = None, edge_kernel: EdgeKernel | None = None,
+                 label: str | None = None) -> None:
+        h = np.array(taps)
+        if h.ndim != 1 or h.size == 0:
+            raise ValueError(f"taps must be a non-empty 1-D array, got shape {h.shape}")
+        if not (np.issubdtype(h.dtype, np.floating) or np.issubdtype(h.dtype, np.complexfloating)
+                or np.issubdtype(h.dtype, np.integer)):
+            raise TypeError(f"taps must be numeric, got dtype {h.dtype}")
+        h = h.astype(np.complex128 if np.iscomplexobj(h) else np.float64)
+        if not np.all(np.isfinite(h)):
+            raise ValueError("taps must be finite")
+        h.setflags(write=False)
+        fs_v = check.real("fs", fs, low=0.0, low_open=True)
+        lead_v = check.integer("lead", lead, low=0, high=h.size - 1)
+        order_v = check.integer("order", order, low=0)
+        delay_v = check.real("delay", delay)
+        if exactness_degree is None and not np.iscomplexobj(h):
+            exactness_degree = _exactness_degree(h, fs_v, order_v, lead_v + delay_v * fs_v)
+        object.__setattr__(self, "taps", h)
+        object.__setattr__(self, "fs_hz", fs_v)
+        object.__setattr__(self, "derivative_order", order_v)
+        object.__setattr__(self, "delay_s", delay_v)
+        object.__setattr__(self, "lead", lead_v)
+        object.__setattr__(self, "degree", exactness_degree)
+        object.__setattr__(self, "edge_kernel", edge_kernel)
+        object.__setattr__(self, "label", label)
+
+    # --- protocol -------------------------------------------------------------------
+    @property
+    def fs(self) -> float:
+        """Sampling rate in Hz."""
+        return self.fs_hz
+
+    @property
+    def order(self) -> int:
+        """Derivative order ``n``."""
+        return self.derivative_order
+
+    @property
+    def delay(self) -> float:
+        """Seconds between an output's time stamp and the instant it estimates."""
+        return self.delay_s
+
+    @property
+    def exactness_degree(self) -> int | None:
+        """Largest polynomial degree the taps reproduce exactly (``None`` if unknown)."""
+        return self.degree
+
+    @property
+    def name(self) -> str:
+        return self.label or f"FIR ({self.taps.size} taps)"
+
+    @property
+    def ntaps(self) -> int:
+        """Number of taps (window of ``ntaps - 1`` sampling intervals)."""
+        return int(self.taps.size)
+
+    @property
+    def lag_samples(self) -> float:
+        """Position (samples before the newest sample of the window) of the estimated instant."""
+        return self.lead + self.delay_s * self.fs_hz
+
+    def apply(self, x: ArrayLike, axis: int = -1, edges: Edges = "nan") -> Any:
+        """Filter ``x`` along ``axis``.
+
+        Parameters
+        ----------
+        x : array_like
+            Finite samples at rate :attr:`fs`; any number of dimensions.
+        axis : int, default -1
+            Time axis.
+        edges : {"nan", "shrink", "trim"}, default "nan"
+            ``"nan"``: same shape as ``x``; samples whose window is incomplete are NaN.
+            ``"shrink"``: same shape, every sample estimated; where the regular window
+            is incomplete, the first (or last) full window is used with a one-sided
+            kernel of the same exactness degree evaluated at the right instant (for a
+            causal filter the first ``delay * fs`` outputs are then extrapolations).
+            ``"trim"``: a :class:`TrimmedEstimate` with only complete windows and the
+            instants they estimate.
+
+        Returns
+        -------
+        ndarray or TrimmedEstimate
+            ``y[..., i]`` estimates ``x^(order)`` at ``t_i - delay``.
+        """
+        check.choice("edges", edges, EDGE_MODES)
+        arr = check.signal("x", x, axis=axis)
+        length = arr.shape[axis]
+        k = self.ntaps - 1
+        valid = valid_convolve(arr, self.taps, axis)  # output indices k - lead .. L-1-lead
+        first = k - self.lead
+        if edges == "trim":
+            index = np.arange(first, first + valid.shape[axis])
+            return TrimmedEstimate(t=index / self.fs_hz - self.delay_s, y=valid, samples=index)
+        out_shape = list(arr.shape)
+        out = np.full(out_shape, np.nan, dtype=valid.dtype)
+        body = [slice(None)] * arr.ndim
+        body[axis] = slice(first, first + valid.shape[axis])
+        out[tuple(body)] = valid
+        if edges == "shrink":
+            self._fill_edges(arr, out, axis, length)
+        return out
+
+    def _fill_edges(self, x: NDArray, out: NDArray, axis: int, length: int) -> None:
+        if self.edge_kernel is None:
+            raise ValueError(f"edges='shrink' needs boundary kernels; {self.name} has none "
+                             "(use a filter realized by a jacobidiff design, or edges='nan')")
+        k = self.ntaps - 1
+        if length < self.ntaps:
+            raise ValueError(f"edges='shrink' needs at least {self.ntaps} samples along axis "
+                             f"{axis}, got {length}")
+        first, last = k - self.lead, length - 1 - self.lead  # outputs with a full window
+        lag0 = self.lag_samples
+        xm = np.moveaxis(x, axis, -1)
+        om = np.moveaxis(out, axis, -1)
+        head = np.arange(0, min(first, length))
+        if head.size:
+            # window = samples 0..k, newest at k; output i estimates position i - lag0
+            kern = self.edge_kernel(k - head + lag0 - self.lead)
+            om[..., head] = xm[..., k::-1] @ kern.T
+        tail = np.arange(max(last + 1, head.size), length)
+        if tail.size:
+            newest = length - 1
+            kern = self.edge_kernel(newest - tail + lag0 - self.lead)
+            om[..., tail] = xm[..., newest - k:][..., ::-1] @ kern.T
+
+    def stream(self, axis: int = -1) -> FIRStream:
+        """Return a :class:`FIRStream` that filters chunk by chunk like ``apply(x)``."""
+        return FIRStream(self, axis)
+
+    def response(self, f_hz: ArrayLike) -> NDArray[np.complex128]:
+        """``sum_k h_k e^{-j w (k - lead) Ts}`` with ``w = 2 pi f``; ``f_hz`` in Hz."""
+        f = np.asarray(f_hz, dtype=float)
+        w = 2.0 * np.pi * f / self.fs_hz
+        k = np.arange(self.ntaps) - self.lead
+        # Horner on exp(-j w) is fast but loses accuracy for long filters: use a matrix
+        # product in blocks to keep memory bounded.
+        out = np.empty(f.shape, dtype=np.complex128)
+        flat_w, flat_out = w.ravel(), out.reshape(-1)
+        block = max(1, 2_000_000 // max(self.ntaps, 1))
+        for s in range(0, flat_w.size, block):
+            ww = flat_w[s:s + block]
+            flat_out[s:s + block] = np.exp(-1j * np.outer(ww, k)) @ self.taps
+        return out
+
+    # --- exports --------------------------------------------------------------------
+    def to_dlti(self) -> _signal.dlti:
+        """Causal realization as :class:`scipy.signal.dlti` (``dt = 1/fs``).
+
+        The realization is causal: for ``lead > 0`` its output lags :meth:`apply` by
+        ``lead`` samples.
+        """
+        from scipy import signal
+
+        den = np.zeros(self.ntaps)
+        den[0] = 1.0
+        return signal.dlti(self.taps, den, dt=1.0 / self.fs_hz)
+
+    def to_control(self) -> control.TransferFunction:
+        """Causal realization as a python-control ``TransferFunction``.
+
+        ``H(z) = (h_0 z^K + h_1 z^(K-1) + ... + h_K) / z^K`` with ``K = ntaps - 1`` and
+        ``dt = 1/fs``. For ``lead > 0`` its response is ``frequency_response`` times
+        ``e^{-j w lead Ts}`` (the causal version of a non-causal filter).
+        """
+        import control
+
+        den = np.zeros(self.ntaps)
+        den[0] = 1.0
+        return control.tf(self.taps.tolist(), den.tolist(), 1.0 / self.fs_hz)
+
+
+class FIRStream:
+    """Stateful chunk-by-chunk application of a :class:`FIRFilter`.
+
+    Concatenating the outputs of :meth:`push` and of :meth:`finish` along the time axis
+    gives ``filter.apply(x)`` for the concatenated input (to rounding). A filter with
+    ``lead`` future samples holds back its last ``lead`` outputs until :meth:`finish`.
+    """
+
+    def __init__(self, fir: FIRFilter, axis: int = -1) -> None:
+        self._fir = fir
+        self._axis = axis
+        self._buffer: NDArray | None = None  # last K samples, time on the last axis
+        self._seen = 0
+
+    @property
+    def samples_seen(self) -> int:
+        """Number of input samples pushed so far."""
+        return self._seen
+
+    def push(self, chunk: ArrayLike) -> NDArray:
+        """Filter the next samples; returns the outputs that are now determined."""
+        arr = np.moveaxis(check.signal("chunk", chunk, axis=self._axis, min_length=0), self._axis,
+                          -1)
+        fir = self._fir
+        k = fir.ntaps - 1
+        if self._buffer is None:
+            self._buffer = np.zeros((*arr.shape[:-1], 0), dtype=arr.dtype)
+        elif self._buffer.shape[:-1] != arr.shape[:-1]:
+            raise ValueError(f"chunk shape {arr.shape} does not match earlier chunks "
+                             f"(other axes {self._buffer.shape[:-1]})")
+        joined = np.concatenate([self._buffer, arr], axis=-1)
+        m = arr.shape[-1]
+        n0 = self._seen
+        # causal outputs c[j] for j = n0 .. n0+m-1: complete once j >= k
+        c = np.full((*arr.shape[:-1], m), np.nan,
+                    dtype=np.result_type(arr.dtype, fir.taps.dtype, np.float64))
+        valid = valid_convolve(joined, fir.taps, -1)
+        if valid.shape[-1]:
+            c[..., m - valid.shape[-1]:] = valid
+        self._buffer = joined[..., max(0, joined.shape[-1] - k):]
+        self._seen += m
+        skip = max(0, min(m, fir.lead - n0))  # c[j] answers y[j - lead]; j < lead has no slot
+        return np.moveaxis(c[..., skip:], -1, self._axis)
+
+    def finish(self) -> NDArray:
+        """Return the held-back outputs (NaN: their windows reach past the signal's end)."""
+        fir = self._fir
+        shape = (() if self._buffer is None else self._buffer.shape[:-1])
+        count = min(fir.lead, self._seen)
+        dtype = np.result_type(fir.taps.dtype, np.float64)
+        return np.moveaxis(np.full((*shape, count), np.nan, dtype=dtype), -1, self._axis)
