@@ -106,6 +106,18 @@ class Filter(abc.ABC):
         return FrequencyResponse(f_hz=f, complex=self.response(f), fs=self.fs,
                                  order=self.order, delay=self.delay, label=self.name)
 
+    def cutoff(self, definition: str = "-3dB") -> float:
+        """Cutoff frequency in Hz; see :func:`jacobidiff.cutoff.cutoff` for the definitions."""
+        from .cutoff import cutoff
+
+        return cutoff(self, definition=definition)
+
+    def error_bounds(self) -> Any:
+        """Noise, truncation and delay bounds; see :func:`jacobidiff.bounds.error_bounds`."""
+        from .bounds import error_bounds
+
+        return error_bounds(self)
+
 
 @dataclass(frozen=True, eq=False)
 class FIRFilter(Filter):

@@ -1,0 +1,1 @@
+"""Modulating functions (SMF, JMF, FMF, HMF) as FIR filters and filter banks."""

@@ -1,0 +1,1 @@
+"""Robot dynamic identification with pluggable differentiators."""
