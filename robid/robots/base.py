@@ -176,8 +176,8 @@ class RobotModel(abc.ABC):
 
     def describe(self) -> list[tuple[str, str, float]]:
         """``(name, unit, reference value)`` for every parameter."""
-        return [(n, u, float(v)) for n, u, v in
-                zip(self.parameter_names, self.parameter_units, self.reference_parameters, strict=False)]
+        names, units, ref = self.parameter_names, self.parameter_units, self.reference_parameters
+        return [(n, u, float(v)) for n, u, v in zip(names, units, ref, strict=True)]
 
 
 def parameter_vector(model: RobotModel, values: dict[str, float] | Sequence[float]) -> Array:
