@@ -1,0 +1,128 @@
+"""The measurement type every identification model consumes: uniformly sampled joint data."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+#: Largest accepted deviation of one time step from the mean step, relative to the mean step.
+#: Real acquisition clocks stored in single-precision-ish formats jitter by ~1e-5 of a step.
+TIME_STEP_TOL = 1e-3
+
+
+def uniform_period(t: ArrayLike, *, name: str = "t") -> float:
+    """Sampling period in seconds of the time vector ``t``, checked to be uniform.
+
+    The period is ``(t[-1] - t[0]) / (len(t) - 1)`` (robust to per-sample jitter); every
+    step must be within :data:`TIME_STEP_TOL` of it, relative.
+
+    Raises
+    ------
+    ValueError
+        If ``t`` has fewer than 2 samples, is not strictly increasing or not uniform.
+    """
+    arr = np.asarray(t, dtype=float)
+    if arr.ndim != 1 or arr.size < 2:
+        raise ValueError(f"{name} must be a 1-D time vector with at least 2 samples, "
+                         f"got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        bad = int(np.flatnonzero(~np.isfinite(arr))[0])
+        raise ValueError(f"{name} must be finite; found {arr[bad]!r} at sample {bad}")
+    period = (arr[-1] - arr[0]) / (arr.size - 1)
+    if not period > 0:
+        raise ValueError(f"{name} must be increasing, got t[0]={arr[0]!r}, t[-1]={arr[-1]!r}")
+    steps = np.diff(arr)
+    dev = np.abs(steps - period) / period
+    worst = int(np.argmax(dev))
+    if dev[worst] > TIME_STEP_TOL:
+        raise ValueError(
+            f"{name} is not uniformly sampled: step {worst} -> {worst + 1} is "
+            f"{steps[worst]!r} s, mean step {period!r} s (relative deviation {dev[worst]:.3g} > "
+            f"{TIME_STEP_TOL:g})")
+    return float(period)
+
+
+def _column_block(name: str, x: ArrayLike, length: int) -> NDArray[np.float64]:
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim == 1:
+        arr = arr[:, None]
+    if arr.ndim != 2 or arr.shape[0] != length:
+        raise ValueError(f"{name} must have shape ({length},) or ({length}, n_joints), "
+                         f"got {np.asarray(x).shape}")
+    if not np.all(np.isfinite(arr)):
+        row, col = (int(v[0]) for v in np.nonzero(~np.isfinite(arr)))
+        raise ValueError(f"{name} must be finite; found {arr[row, col]!r} at sample {row}, "
+                         f"joint {col}")
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Measurement:
+    """Uniformly sampled joint positions and joint forces/torques of one experiment.
+
+    Parameters
+    ----------
+    t : array_like, shape (samples,)
+        Time stamps in seconds, uniformly spaced (see :func:`uniform_period`).
+    q : array_like, shape (samples,) or (samples, n_joints)
+        Measured joint positions, in ``q_units``.
+    tau : array_like, same shape as ``q``
+        Measured joint forces or torques (the left-hand side of the inverse dynamic
+        model), in ``tau_units``.
+    q_units, tau_units : tuple of str
+        Units per joint, e.g. ``("m",)`` and ``("N",)`` for a prismatic joint,
+        ``("rad",)`` and ``("N m",)`` for a revolute one.
+    name : str, optional
+        Label used in tables and plots.
+
+    Notes
+    -----
+    ``q`` and ``tau`` are stored as 2-D arrays with time on axis 0.
+    """
+
+    t: NDArray[np.float64]
+    q: NDArray[np.float64]
+    tau: NDArray[np.float64]
+    q_units: tuple[str, ...]
+    tau_units: tuple[str, ...]
+    name: str = ""
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.t, dtype=float)
+        uniform_period(t)
+        q = _column_block("q", self.q, t.size)
+        tau = _column_block("tau", self.tau, t.size)
+        if tau.shape != q.shape:
+            raise ValueError(f"tau must have the shape of q {q.shape}, got {tau.shape}")
+        for label, units in (("q_units", self.q_units), ("tau_units", self.tau_units)):
+            if not isinstance(units, tuple) or len(units) != q.shape[1] or not all(
+                    isinstance(u, str) for u in units):
+                raise ValueError(f"{label} must be a tuple of {q.shape[1]} unit strings, "
+                                 f"got {units!r}")
+        for arr in (t, q, tau):
+            arr.setflags(write=False)
+        object.__setattr__(self, "t", t)
+        object.__setattr__(self, "q", q)
+        object.__setattr__(self, "tau", tau)
+
+    @property
+    def Ts(self) -> float:
+        """Sampling period in seconds (mean step of :attr:`t`)."""
+        return uniform_period(self.t)
+
+    @property
+    def fs(self) -> float:
+        """Sampling rate in Hz."""
+        return 1.0 / self.Ts
+
+    @property
+    def n_samples(self) -> int:
+        """Number of samples."""
+        return int(self.t.size)
+
+    @property
+    def n_joints(self) -> int:
+        """Number of joints (columns of :attr:`q`)."""
+        return int(self.q.shape[1])
