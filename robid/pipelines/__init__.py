@@ -1,0 +1,1 @@
+"""End-to-end identification pipelines on measured data (the EMPS benchmark)."""
