@@ -101,3 +101,23 @@ class TwoR(RobotModel):
         M[:, 0, 1] = M[:, 1, 0] = m12
         M[:, 1, 1] = Xa[1]
         return M
+
+    def acceleration(self, X: ArrayLike, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> Array:
+        """Direct dynamics in closed form: ``M(q)^-1 (tau - C(q, qd) qd - tau_f)`` (1.7)-(1.10)."""
+        qa, qda, taua = self.as_states(q, qd, tau)
+        Xa = self._params(X)
+        c2, s2 = np.cos(qa[:, 1]), np.sin(qa[:, 1])
+        d1, d2 = qda[:, 0], qda[:, 1]
+        g = Xa[3] * c2 + Xa[2] * s2
+        # C(q, qd) qd of (1.9) and the friction torques of (1.10)
+        b1 = -d2 * g * d1 - (d1 + d2) * g * d2 + Xa[4] * d1 + Xa[5] * np.sign(d1)
+        b2 = d1 * g * d1 + Xa[6] * d2 + Xa[7] * np.sign(d2)
+        if self.offsets:
+            b1 = b1 + Xa[8]
+            b2 = b2 + Xa[9]
+        m12 = Xa[1] + Xa[2] * c2 - Xa[3] * s2
+        m11 = Xa[0] + Xa[1] + 2 * (Xa[2] * c2 - Xa[3] * s2)
+        m22 = Xa[1]
+        r1, r2 = taua[:, 0] - b1, taua[:, 1] - b2
+        det = m11 * m22 - m12 * m12
+        return np.stack([(m22 * r1 - m12 * r2) / det, (m11 * r2 - m12 * r1) / det], axis=-1)
