@@ -1,0 +1,7 @@
+"""``python -m robid``: the robid command line."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

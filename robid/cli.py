@@ -1,0 +1,220 @@
+"""Command-line interface of robid (``python -m robid``).
+
+Commands::
+
+    robid identify --dataset emps --data PATH [--model idim] [--differentiator butterworth|jacobi]
+                   [--matlab-compat] [--asymmetric] [--method ols|wls|lsmr]
+                   [--validate PATH2] [--simulate] [--json]
+    robid reproduce NAME [--json] [--quick]
+    robid reproduce --list
+
+Errors are reported as one line on stderr with exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from typing import Any, NoReturn
+
+DATASETS: tuple[str, ...] = ("emps",)
+DIFFERENTIATORS: tuple[str, ...] = ("butterworth", "jacobi")
+METHODS: tuple[str, ...] = ("ols", "wls", "lsmr")
+
+
+class CLIError(Exception):
+    """A user error: reported as one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        raise CLIError(f"{self.prog}: {message} (see --help)")
+
+
+def _models() -> dict[str, str]:
+    """Identification models available to ``identify`` (name -> description)."""
+    return {"idim": "inverse dynamic identification model (benchmark reference)"}
+
+
+def _identify(args: argparse.Namespace) -> int:
+    from .datasets import load_emps
+    from .pipelines.emps import (
+        ButterworthCentralDifference,
+        Differentiation,
+        cross_test,
+        identify,
+        jacobi_bank,
+    )
+    from .robots.emps import EMPSRigid
+
+    models = _models()
+    if args.model not in models:
+        raise CLIError(f"unknown model {args.model!r}; available: {', '.join(models)}")
+    run = load_emps(args.data)
+    robot = EMPSRigid(asymmetric=args.asymmetric)
+    compat = bool(args.matlab_compat)
+    diff: Differentiation
+    if args.differentiator == "butterworth":
+        diff = ButterworthCentralDifference(matlab_compat=compat)
+    else:
+        diff = jacobi_bank(run.fs).bank
+    scale = "std" if compat else "spec"
+    ident = identify(run, robot=robot, differentiator=diff, matlab_compat=compat,
+                     method=args.method, residual_scale=scale)
+    res = ident.result
+    out: dict[str, Any] = {
+        "model": args.model,
+        "dataset": args.dataset,
+        "data": str(args.data),
+        "robot": type(robot).__name__ + (" (asymmetric friction)" if args.asymmetric else ""),
+        "differentiator": ident.differentiator,
+        "matlab_compat": compat,
+        "method": args.method,
+        "residual_scale": "std(e), ddof=1" if scale == "std" else "||e||/sqrt(r-c)",
+        "parameters": {
+            name: {"estimate": float(v), "std": float(s), "relative_std_percent": float(r),
+                   "unit": unit}
+            for name, v, s, r, unit in zip(res.names, res.estimates, ident.std,
+                                           ident.relative_std_percent, robot.parameter_units,
+                                           strict=True)},
+        "cond": float(res.cond),
+        "relative_residual_percent": float(res.relative_residual_percent),
+        "n_equations": int(res.n_equations),
+        "validation": None,
+        "simulation": None,
+    }
+    runs = [("estimation", run)]
+    if args.validate is not None:
+        run2 = load_emps(args.validate)
+        ct = cross_test(ident, run2, diff, matlab_compat=compat)
+        out["validation"] = {"data": str(args.validate),
+                             "relative_residual_percent": ct.relative_residual_percent,
+                             "cond": ct.cond, "n_equations": ct.n_equations}
+        runs.append(("validation", run2))
+    if args.simulate:
+        from .pipelines.emps_simulation import simulate_closed_loop, simulation_errors
+
+        ref = ButterworthCentralDifference(matlab_compat=compat)
+        out["simulation"] = {
+            label: simulation_errors(simulate_closed_loop(r, res.estimates, robot=robot), r,
+                                     ref).as_dict()
+            for label, r in runs}
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"EMPS {args.model.upper()}-{args.method.upper()}  data: {args.data}")
+    print(f"differentiator: {ident.differentiator}  matlab_compat: {compat}  "
+          f"std scale: {out['residual_scale']}")
+    print(f"{'parameter':<10} {'unit':<6} {'estimate':>12} {'std':>10} {'rel. std %':>10}")
+    for name, p in out["parameters"].items():
+        print(f"{name:<10} {p['unit']:<6} {p['estimate']:>12.4f} {p['std']:>10.4f} "
+              f"{p['relative_std_percent']:>10.4f}")
+    print(f"cond(W) = {out['cond']:.4f}   ||Y-WX||/||Y|| = "
+          f"{out['relative_residual_percent']:.4f} %   equations = {out['n_equations']}")
+    if out["validation"]:
+        v = out["validation"]
+        print(f"cross test on {v['data']}: ||Y2-W2X||/||Y2|| = "
+              f"{v['relative_residual_percent']:.4f} %   cond(W2) = {v['cond']:.4f}")
+    if out["simulation"]:
+        for label, errs in out["simulation"].items():
+            print(f"closed-loop re-simulation ({label}): " + "  ".join(
+                f"{k} {e:.4g} %" for k, e in errs.items()))
+    return 0
+
+
+def _reproduce(args: argparse.Namespace) -> int:
+    try:
+        from .reproduce import STUDIES
+    except ImportError as exc:
+        raise CLIError(f"reproduce: robid.reproduce is not available ({exc})") from None
+    if args.list:
+        if args.name is not None:
+            raise CLIError("reproduce: give either NAME or --list, not both")
+        for name in sorted(STUDIES):
+            doc = (getattr(STUDIES[name], "title", "") or
+                   (type(STUDIES[name]).__doc__ or "").strip().splitlines()[0:1] or [""])
+            title = doc if isinstance(doc, str) else doc[0]
+            print(f"{name}\t{title}".rstrip())
+        return 0
+    if args.name is None:
+        raise CLIError("reproduce: give a study NAME or --list")
+    if args.name not in STUDIES:
+        raise CLIError(f"reproduce: unknown study {args.name!r}; available: "
+                       f"{', '.join(sorted(STUDIES))}")
+    study = STUDIES[args.name]
+    result = study.run(quick=bool(args.quick))
+    if args.json:
+        print(json.dumps(result, indent=2, default=_jsonable))
+    else:
+        print(study.render(result))
+    return 0
+
+
+def _jsonable(obj: Any) -> Any:
+    import numpy as np
+
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser (errors raise :class:`CLIError`)."""
+    parser = _Parser(prog="robid", description="Robot dynamic identification.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    ident = sub.add_parser("identify", help="identify a model from measured data")
+    ident.add_argument("--dataset", required=True, choices=DATASETS,
+                       help="data format (emps: EMPS benchmark .mat/.csv/.npz)")
+    ident.add_argument("--data", required=True, help="estimation run file")
+    ident.add_argument("--model", default="idim", help="identification model (default idim)")
+    ident.add_argument("--differentiator", default="butterworth", choices=DIFFERENTIATORS,
+                       help="butterworth: benchmark reference (Butterworth 4 @ 100 Hz + "
+                            "central differences); jacobi: central Jacobi kappa=mu=2, q=2 "
+                            "tuned to the same bandwidth")
+    ident.add_argument("--matlab-compat", action="store_true",
+                       help="MATLAB filtfilt padding and decimate sample phase, std(e) as "
+                            "residual scale (reproduces the published values); default: "
+                            "scipy defaults and ||e||/sqrt(r-c)")
+    ident.add_argument("--asymmetric", action="store_true",
+                       help="direction-dependent viscous and Coulomb friction")
+    ident.add_argument("--method", default="ols", choices=METHODS, help="least squares")
+    ident.add_argument("--validate", default=None, metavar="PATH2",
+                       help="second run: cross test (force prediction)")
+    ident.add_argument("--simulate", action="store_true",
+                       help="closed-loop re-simulation of the run(s), relative errors")
+    ident.add_argument("--json", action="store_true", help="print JSON")
+    ident.set_defaults(func=_identify)
+    rep = sub.add_parser("reproduce", help="reproduce a study of the source")
+    rep.add_argument("name", nargs="?", default=None, help="study name (see --list)")
+    rep.add_argument("--list", action="store_true", help="list the studies")
+    rep.add_argument("--json", action="store_true", help="print JSON")
+    rep.add_argument("--quick", action="store_true", help="reduced version")
+    rep.set_defaults(func=_reproduce)
+    return parser
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip() or type(exc).__name__
+    return " ".join(text.split())
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit status (errors: one line on stderr, status 2)."""
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        return int(args.func(args))
+    except CLIError as exc:
+        print(f"robid: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except (ValueError, TypeError, OSError, KeyError) as exc:
+        print(f"robid: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except Exception as exc:  # never a traceback for a user
+        print(f"robid: error: internal error ({type(exc).__name__}: {_one_line(exc)})",
+              file=sys.stderr)
+        return 2
