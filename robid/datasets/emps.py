@@ -159,7 +159,8 @@ def _check_signals(arrays: Mapping[str, object], where: str) -> dict[str, NDArra
             raise ValueError(f"{where}: {key} has {arr.size} samples but t has {length}")
         if not np.all(np.isfinite(arr)):
             bad = int(np.flatnonzero(~np.isfinite(arr))[0])
-            raise ValueError(f"{where}: {key} must be finite; found {arr[bad]!r} at sample {bad}")
+            raise ValueError(f"{where}: {key} must be finite; found {float(arr[bad])!r} "
+                             f"at sample {bad}")
         arr.setflags(write=False)
         out[key] = arr
     if length is not None and length < 2:

@@ -29,7 +29,7 @@ def uniform_period(t: ArrayLike, *, name: str = "t") -> float:
                          f"got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         bad = int(np.flatnonzero(~np.isfinite(arr))[0])
-        raise ValueError(f"{name} must be finite; found {arr[bad]!r} at sample {bad}")
+        raise ValueError(f"{name} must be finite; found {float(arr[bad])!r} at sample {bad}")
     period = (arr[-1] - arr[0]) / (arr.size - 1)
     if not period > 0:
         raise ValueError(f"{name} must be increasing, got t[0]={arr[0]!r}, t[-1]={arr[-1]!r}")
@@ -53,8 +53,8 @@ def _column_block(name: str, x: ArrayLike, length: int) -> NDArray[np.float64]:
                          f"got {np.asarray(x).shape}")
     if not np.all(np.isfinite(arr)):
         row, col = (int(v[0]) for v in np.nonzero(~np.isfinite(arr)))
-        raise ValueError(f"{name} must be finite; found {arr[row, col]!r} at sample {row}, "
-                         f"joint {col}")
+        raise ValueError(f"{name} must be finite; found {float(arr[row, col])!r} at sample "
+                         f"{row}, joint {col}")
     return arr
 
 
