@@ -8,19 +8,39 @@ Conventions used throughout (see the documentation's *Concepts* page):
   ``mu`` the oldest (past) end.
 """
 
+from .bounds import ContinuousBounds, ErrorBounds, continuous_bounds, error_bounds
+from .comparators import ButterworthDifference, FIRDifference, SavitzkyGolay
+from .continuous import continuous_response
+from .cutoff import cutoff, shape_metrics
 from .designs import CausalJacobi, CentralJacobi, optimal_xi
 from .filters import Filter, FIRFilter, FIRStream, TrimmedEstimate
 from .frequency import FrequencyResponse
+from .plotting import bode_plot
+from .tuning import Design, design, match_cutoff
 
 __all__ = [
+    "ButterworthDifference",
     "CausalJacobi",
     "CentralJacobi",
+    "ContinuousBounds",
+    "Design",
+    "ErrorBounds",
+    "FIRDifference",
     "FIRFilter",
     "FIRStream",
     "Filter",
     "FrequencyResponse",
+    "SavitzkyGolay",
     "TrimmedEstimate",
+    "bode_plot",
+    "continuous_bounds",
+    "continuous_response",
+    "cutoff",
+    "design",
+    "error_bounds",
+    "match_cutoff",
     "optimal_xi",
+    "shape_metrics",
 ]
 
 __version__ = "0.1.0"
