@@ -1,0 +1,299 @@
+"""Common base of the modulating functions: evaluation, window, and FIR realization.
+
+Conventions (the same for every family)
+---------------------------------------
+* A modulating function ``g`` lives on its window ``[0, T]`` (seconds). Its time origin
+  ``t = 0`` is the **oldest** sample of a data window ``[t_a, t_a + T]``:
+  ``g`` is applied as ``g(t - t_a)``.
+* ``g`` has modulating order ``K`` when it is ``C^K`` on ``[0, T]`` and
+  ``g^(i)(0) = g^(i)(T) = 0`` for ``i = 0 .. K - 1``. Then, for ``k <= K``,
+  ``integral_0^T g x^(k) dt = (-1)^k integral_0^T g^(k) x dt``.
+* Every family is homogeneous in the window: ``g_T(t) = T^p phi(t / T)`` for a fixed
+  shape ``phi`` on ``[0, 1]`` (``p = l1 + l2`` for :class:`~modfunc.JMF`, ``p = 0`` for the
+  others), so ``g_T^(k)(t) = T^(p - k) phi^(k)(t / T)``. :meth:`with_window` keeps the
+  shape parameters and changes ``T``.
+
+FIR alignment of :meth:`ModulatingFunction.fir`
+-----------------------------------------------
+The filter of ``g^(k)`` at rate ``fs`` (``T = N / fs``, ``N`` whole) has ``N + 1`` taps
+
+    h[m] = c_m * T * g^(k)(T - m / fs),   m = 0 .. N     (c_m: quadrature weights on [0, 1])
+
+so ``h[0]`` (newest sample, scipy ``lfilter`` order) multiplies ``g^(k)(T)`` and ``h[N]``
+(oldest sample) multiplies ``g^(k)(0)``. Its output at sample ``i`` is the quadrature of
+
+    y_i = integral_{t_i - T}^{t_i} g^(k)(t - (t_i - T)) x(t) dt
+        = (-1)^k integral_{t_i - T}^{t_i} g(t - (t_i - T)) x^(k)(t) dt       (k <= K),
+
+with **no** sign change and no normalization (``normalized=False``). With
+``normalized=True`` the taps are multiplied by ``(-1)^k / integral_0^T g``, so the output is
+the ``g``-weighted mean of ``x^(k)`` over the window: an estimator of ``x^(k)`` exact for
+polynomials of degree ``k`` and, at the reported delay, ``k + 1`` (continuous integral).
+
+``order`` of the filter is ``k``. ``delay`` is ``T - t_c`` where ``t_c`` is the centroid of
+``g``, ``Re(integral t g / integral g)`` (``T/2`` for the symmetric SMF and FMF, and when
+``integral g = 0``, as for HMF with ``l > 0``): the instant the weighted mean refers to.
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+from dataclasses import replace
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from jacobidiff import _validation as check
+from jacobidiff.filters import FIRFilter
+
+Rule = Literal["trapezoidal", "simpson"]
+RULES: tuple[str, ...] = ("trapezoidal", "simpson")
+
+#: Relative tolerance for ``T * fs`` (or an interval end times ``fs``) to count as whole.
+GRID_TOL = 1e-9
+
+
+def window_intervals(T: float, fs: float, name: str = "T") -> int:
+    """Number ``N = T * fs`` of sampling intervals in a window, checked to be whole and >= 1."""
+    ratio = T * fs
+    count = round(ratio)
+    if count < 1 or abs(ratio - count) > GRID_TOL * max(ratio, 1.0):
+        raise ValueError(
+            f"{name}={T!r} s is not a whole number (>= 1) of sampling periods at fs={fs!r} Hz "
+            f"({name}*fs = {ratio!r}); choose {name} = N/fs with integer N >= 1")
+    return int(count)
+
+
+def quadrature_weights(n_intervals: int, rule: str) -> NDArray[np.float64]:
+    """Weights ``c_m`` (sum 1) of ``integral_0^1 f ≈ sum_m c_m f(m / N)``, ``m = 0 .. N``.
+
+    ``"trapezoidal"``: ``1/N`` inside, ``1/(2N)`` at both ends. ``"simpson"``: composite
+    Simpson 1/3 (``N`` even), ``(1, 4, 2, 4, ..., 4, 1) / (3N)``.
+    """
+    check.choice("rule", rule, RULES)
+    c = np.ones(n_intervals + 1)
+    if rule == "trapezoidal":
+        c[[0, -1]] = 0.5
+    else:
+        if n_intervals % 2:
+            raise ValueError(f"rule 'simpson' needs an even number of sampling intervals, "
+                             f"got N={n_intervals}")
+        c[1:-1:2], c[2:-1:2] = 4.0, 2.0
+        c /= 3.0
+    return c / n_intervals
+
+
+class ModulatingFunction(abc.ABC):
+    """A function ``g`` on ``[0, T]`` with analytic derivatives of every order.
+
+    Subclasses are frozen dataclasses with a field ``T`` (window length, seconds) and
+    implement the dimensionless shape ``phi`` on ``[0, 1]`` (see the module docstring).
+    """
+
+    T: float
+    #: ``True`` for complex-valued families (FMF).
+    is_complex: bool = False
+
+    # --- to implement -------------------------------------------------------------
+    @property
+    @abc.abstractmethod
+    def order(self) -> int:
+        """Modulating order ``K`` (see the class docstring for the rule)."""
+
+    @property
+    @abc.abstractmethod
+    def _homogeneity(self) -> float:
+        """``p`` in ``g_T(t) = T^p phi(t / T)``."""
+
+    @abc.abstractmethod
+    def _shape_derivative(self, k: int, u: NDArray[np.float64],
+                          v: NDArray[np.float64]) -> NDArray[Any]:
+        """``phi^(k)(u)`` with ``u = t / T`` and ``v = 1 - u = (T - t) / T`` (both given)."""
+
+    @abc.abstractmethod
+    def _shape_moments(self) -> tuple[complex, complex]:
+        """``(integral_0^1 phi du, integral_0^1 u phi du)`` in closed form."""
+
+    @property
+    @abc.abstractmethod
+    def label(self) -> str:
+        """Short name with the parameters, for plots and tables."""
+
+    # --- evaluation -----------------------------------------------------------------
+    def derivative(self, k: int, t: ArrayLike) -> NDArray[Any]:
+        """``g^(k)(t)`` for ``t`` in ``[0, T]`` (seconds), in closed form.
+
+        Parameters
+        ----------
+        k : int
+            Derivative order ``k >= 0`` (``0``: ``g`` itself). Orders above :attr:`order`
+            are allowed; where ``g^(k)`` is unbounded (a non-integer exponent ``l < k`` at
+            a window end) the value is ``inf``.
+        t : array_like
+            Times in seconds, ``0 <= t <= T`` (``t = 0`` is the oldest end of the window).
+
+        Returns
+        -------
+        ndarray
+            Same shape as ``t``; real (complex for :class:`~modfunc.FMF`). Units:
+            ``[g] / s^k``.
+        """
+        k = check.integer("k", k, low=0)
+        tt = np.asarray(t, dtype=float)
+        if tt.size and not np.all(np.isfinite(tt)):
+            raise ValueError("t must be finite")
+        slack = 1e-12 * self.T
+        if tt.size and (tt.min() < -slack or tt.max() > self.T + slack):
+            raise ValueError(f"t must lie in the window [0, T] = [0, {self.T!r}] s; got values "
+                             f"in [{tt.min()!r}, {tt.max()!r}]")
+        flat = np.clip(tt, 0.0, self.T).ravel()
+        u = flat / self.T
+        v = (self.T - flat) / self.T
+        scale = self.T ** (self._homogeneity - k)
+        return np.asarray(scale * self._shape_derivative(k, u, v)).reshape(tt.shape)
+
+    def __call__(self, t: ArrayLike) -> NDArray[Any]:
+        """``g(t)``; same as ``derivative(0, t)``."""
+        return self.derivative(0, t)
+
+    def with_window(self, T: float) -> ModulatingFunction:
+        """The same family and shape parameters on a window of ``T`` seconds."""
+        return replace(self, T=T)  # type: ignore[type-var]
+
+    # --- integrals ------------------------------------------------------------------
+    def integral(self) -> complex | float:
+        """``integral_0^T g(t) dt`` in closed form (complex for FMF)."""
+        mass, _ = self._shape_moments()
+        value = self.T ** (self._homogeneity + 1) * mass
+        return value if self.is_complex else float(np.real(value))
+
+    @property
+    def centroid(self) -> float:
+        """Centroid ``Re(integral t g / integral g)`` in s from t = 0 (``T/2`` if no mass)."""
+        mass, first = self._shape_moments()
+        if mass == 0:
+            return 0.5 * self.T
+        return float(self.T * np.real(first / mass))
+
+    # --- realization ------------------------------------------------------------------
+    def n_intervals(self, fs: float) -> int:
+        """Window length in sampling intervals at ``fs`` Hz (``T * fs``, checked whole)."""
+        fs = check.real("fs", fs, low=0.0, low_open=True)
+        return window_intervals(self.T, fs)
+
+    def _check_reduction_order(self, k: int) -> int:
+        k = check.integer("k", k, low=0)
+        if k > self.order:
+            raise ValueError(
+                f"k={k} exceeds the modulating order K={self.order} of {self.label}: order "
+                f"reduction integral g x^(k) = (-1)^k integral g^(k) x needs "
+                f"0 <= k <= {self.order}")
+        return k
+
+    def samples(self, k: int, fs: float, rule: Rule = "trapezoidal") -> NDArray[Any]:
+        """Quadrature weights times ``g^(k)`` on the window grid, **oldest sample first**.
+
+        ``w[m] = c_m T g^(k)(m / fs)``, ``m = 0 .. N``, so that
+        ``sum_m w[m] x(t_a + m / fs) ≈ integral_{t_a}^{t_a + T} g^(k)(t - t_a) x(t) dt``.
+        """
+        k = self._check_reduction_order(k)
+        n_int = self.n_intervals(fs)
+        c = quadrature_weights(n_int, rule)
+        t = np.arange(n_int + 1) * (self.T / n_int)
+        return np.asarray(self.T * c * self.derivative(k, t))
+
+    def fir(self, k: int, fs: float, *, rule: Rule = "trapezoidal",
+            normalized: bool = False) -> FIRFilter:
+        """FIR filter of ``g^(k)`` on the sampling grid (see the module docstring).
+
+        Parameters
+        ----------
+        k : int
+            Derivative of ``g`` sampled, ``0 <= k <= order``.
+        fs : float
+            Sampling rate in Hz; ``T * fs`` must be a whole number ``N``.
+        rule : {"trapezoidal", "simpson"}, default "trapezoidal"
+            Quadrature of the window integral (``"simpson"`` needs ``N`` even). Since
+            ``g^(k)`` vanishes at both ends for ``k < K``, the trapezoidal rule there equals
+            the plain sum ``Ts sum_m g^(k)(m Ts) x_m`` used in the source.
+        normalized : bool, default False
+            ``False``: output ``integral g^(k)(t - t_a) x(t) dt`` over ``[t_i - T, t_i]``.
+            ``True``: taps times ``(-1)^k / integral g``, output the ``g``-weighted mean of
+            ``x^(k)`` (a differentiator of order ``k``; not available when
+            ``integral g = 0``).
+
+        Returns
+        -------
+        jacobidiff.FIRFilter
+            ``N + 1`` taps (complex for FMF), ``order = k``, ``delay = T - centroid``
+            seconds.
+
+        Examples
+        --------
+        >>> from modfunc import SMF
+        >>> h = SMF(l=10, T=0.1).fir(2, fs=1000.0)
+        >>> h.ntaps, h.order, round(h.delay, 6)
+        (101, 2, 0.05)
+        """
+        k = self._check_reduction_order(k)
+        fs = check.real("fs", fs, low=0.0, low_open=True)
+        if not isinstance(normalized, bool):
+            raise TypeError(f"normalized must be a bool, got {normalized!r}")
+        taps = self.samples(k, fs, rule)[::-1]
+        if normalized:
+            mass = self.integral()
+            if mass == 0:
+                raise ValueError(f"normalized=True needs integral g != 0; {self.label} has "
+                                 "integral 0 over its window")
+            taps = taps * ((-1) ** k / mass)
+        return FIRFilter(np.ascontiguousarray(taps), fs, k, self.T - self.centroid,
+                         label=f"{self.label} g^({k}){' normalized' if normalized else ''}")
+
+
+def falling(a: float, i: int) -> float:
+    """Falling factorial ``a (a - 1) ... (a - i + 1)`` (``1`` for ``i = 0``)."""
+    out = 1.0
+    for j in range(i):
+        out *= a - j
+    return out
+
+
+def positive_power(base: NDArray[np.float64], exponent: float) -> NDArray[np.float64]:
+    """``base ** exponent`` for ``base >= 0``, with ``0 ** 0 = 1`` and ``0 ** (< 0) = inf``."""
+    with np.errstate(divide="ignore"):
+        return np.asarray(np.power(base, exponent))
+
+
+def power_sum(terms: list[tuple[float, float, NDArray[np.float64]]],
+              base: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``sum_i c_i base^e_i r_i`` for ``base >= 0`` (``terms = [(c_i, e_i, r_i)]``).
+
+    ``r_i`` are finite factors. Where ``base == 0`` the limit is returned: the term with the
+    most negative exponent decides the sign of an infinite value (no ``inf - inf``), and
+    otherwise only the ``e_i = 0`` terms remain.
+    """
+    total = np.zeros(np.shape(base))
+    live = [(c, e, r) for c, e, r in terms if c != 0.0]
+    zero = base == 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for c, e, r in live:
+            total = total + c * np.power(base, e) * r
+    if np.any(zero) and live:
+        lead = min(e for _, e, _ in live)
+        limit = np.zeros(np.shape(base))
+        if lead < 0:
+            c, _, r = next(item for item in live if item[1] == lead)
+            limit = limit + np.sign(c * r) * np.inf
+        else:
+            for c, e, r in live:
+                if e == 0:
+                    limit = limit + c * r
+        total = np.where(zero, limit, total)
+    return np.asarray(total)
+
+
+def binomial(n: float, k: int) -> float:
+    """Generalized binomial coefficient ``C(n, k)`` for integer ``k >= 0``."""
+    return falling(n, k) / math.factorial(k)
