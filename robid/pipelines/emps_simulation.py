@@ -9,7 +9,7 @@ force over ``[t_k, t_(k+1))`` is ``gtau * vir[k]`` (zero-order hold: the command
 from ``qm[k]`` first shows in ``qm[k+1]``, the loop's one-sample delay). The velocity
 filter is not documented with the data; a 2nd-order Butterworth low-pass at 300 Hz on the
 backward difference reproduces the recorded ``vir`` of ``DATA_EMPS.mat`` from its
-recorded ``qm`` and ``qg`` to 0.3 % (relative 2-norm), of ``DATA_EMPS_PULSES.mat`` to 3 %
+recorded ``qm`` and ``qg`` to 0.7 % (relative 2-norm), of ``DATA_EMPS_PULSES.mat`` to 3 %
 (see the tests): that is the default. The pulses of the validation run are added
 before the saturation (this matches the recorded ``vir``; adding them after does not).
 
