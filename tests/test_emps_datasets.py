@@ -74,6 +74,10 @@ def test_measurement_view(run1: EMPSRun) -> None:
     assert m.q_units == ("m",) and m.tau_units == ("N",)
     assert m.n_joints == 1 and m.fs == pytest.approx(1000.0)
     assert not m.q.flags.writeable
+    # the regularized time grid differs from the recorded stamps by storage jitter only
+    assert np.all(np.diff(m.t) == pytest.approx(1e-3, rel=1e-9))
+    assert np.max(np.abs(m.t - run1.t)) < 1e-7
+    np.testing.assert_array_equal(run1.measurement(regular_time=False).t, run1.t)
 
 
 @pytest.mark.parametrize("suffix", [".csv", ".npz"])

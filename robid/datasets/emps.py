@@ -109,9 +109,18 @@ class EMPSRun:
         """Drive force ``gtau * vir`` in N (the left-hand side of the inverse model)."""
         return self.gtau * self.vir
 
-    def measurement(self) -> Measurement:
-        """The run as a :class:`~robid.datasets.Measurement` (``q = qm`` in m, ``tau`` in N)."""
-        return Measurement(t=self.t, q=self.qm, tau=self.force, q_units=("m",),
+    def measurement(self, *, regular_time: bool = True) -> Measurement:
+        """The run as a :class:`~robid.datasets.Measurement` (``q = qm`` in m, ``tau`` in N).
+
+        Parameters
+        ----------
+        regular_time : bool, default True
+            Replace the recorded time stamps by the exact grid ``t[0] + k Ts``
+            (``Ts`` = mean step). The benchmark files' stamps jitter by ~1e-8 s
+            (1e-5 of a step, storage rounding), which stricter consumers reject.
+        """
+        t = self.t[0] + np.arange(self.n_samples) * self.Ts if regular_time else self.t
+        return Measurement(t=t, q=self.qm, tau=self.force, q_units=("m",),
                            tau_units=("N",), name=Path(self.source).name or "EMPS")
 
     def to_npz(self, path: str | os.PathLike[str]) -> None:
