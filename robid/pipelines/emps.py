@@ -162,14 +162,6 @@ def cutoff_hz(amplitude: Array, f_hz: Array) -> float:
     return float(f0 + (level - a0) * (f1 - f0) / (a1 - a0))
 
 
-def _fir_cutoff(fir: Filter, f_hz: Array) -> float:
-    n = fir.order
-    w = 2 * np.pi * f_hz
-    h = np.abs(fir.response(f_hz))
-    amp = h / np.where(w > 0, w, 1.0) ** n
-    return cutoff_hz(amp, f_hz)
-
-
 @dataclass(frozen=True)
 class TunedJacobi:
     """A central Jacobi differentiator bank tuned to a reference bandwidth.
@@ -197,11 +189,11 @@ def jacobi_bank(fs: float, *, max_order: int = 2, kappa: float = 2.0, mu: float 
                 windows_s: Sequence[float] | None = None) -> TunedJacobi:
     """Central Jacobi differentiators (``rule="exact"``) with the reference's bandwidth.
 
-    For each order ``n = 0..max_order`` the window ``T`` (an even number of sampling
-    intervals) is the one whose realized filter has the -3 dB cutoff of its normalized
-    amplitude (SPEC §5) closest to that of ``reference`` (default: the benchmark's
-    Butterworth 4 @ 100 Hz + central differences). The cutoffs are computed here from
-    ``Filter.response`` on a 0.05 Hz grid; give ``windows_s`` to skip the tuning.
+    For each order ``n = 0..max_order`` the target is the -3 dB cutoff of the normalized
+    amplitude (SPEC §5, :meth:`jacobidiff.Filter.cutoff`) of the reference differentiator
+    realized digitally (:class:`jacobidiff.ButterworthDifference`, zero phase); the window
+    is then tuned by :func:`jacobidiff.design` (even interval count, achieved cutoff
+    closest to the target). Give ``windows_s`` to skip the tuning.
 
     Parameters
     ----------
@@ -214,60 +206,38 @@ def jacobi_bank(fs: float, *, max_order: int = 2, kappa: float = 2.0, mu: float 
     q : int
         Truncation order.
     reference : ButterworthCentralDifference, optional
-        Bandwidth reference.
+        Bandwidth reference (default: the benchmark's Butterworth 4 @ 100 Hz).
     windows_s : sequence of float, optional
         Fixed windows (s), one per order ``0..max_order``.
     """
-    from jacobidiff import CentralJacobi
+    from jacobidiff import ButterworthDifference, CentralJacobi, design
 
     fs = check.real("fs", fs, low=0.0, low_open=True)
     max_order = check.integer("max_order", max_order, low=0)
     ref = reference or ButterworthCentralDifference()
-    f = np.arange(0.0, fs / 2, 0.05)
-    f[0] = 1e-3
-    targets = tuple(cutoff_hz(ref.amplitude(f, fs, n), f) for n in range(max_order + 1))
-    filters = []
-    chosen = []
-    achieved = []
+    if windows_s is not None and len(windows_s) != max_order + 1:
+        raise ValueError(f"windows_s needs {max_order + 1} windows (orders 0..{max_order}), "
+                         f"got {len(windows_s)}")
+    targets, filters, chosen, achieved = [], [], [], []
     for n in range(max_order + 1):
+        target = ButterworthDifference(n, ref.order, ref.cutoff).realize(fs).cutoff()
+        fir: FIRFilter
         if windows_s is not None:
-            if len(windows_s) != max_order + 1:
-                raise ValueError(f"windows_s needs {max_order + 1} windows (orders 0.."
-                                 f"{max_order}), got {len(windows_s)}")
             fir = CentralJacobi(order=n, kappa=kappa, mu=mu, q=q, T=float(windows_s[n])).fir(
                 fs, rule="exact")
-            cut = _fir_cutoff(fir, f)
+            cut = fir.cutoff()
         else:
-            # cutoff decreases with the window: bisect on the even interval count
-            def design(half: int, n: int = n) -> tuple[FIRFilter, float]:
-                fr = CentralJacobi(order=n, kappa=kappa, mu=mu, q=q, N=2 * half).fir(
-                    fs, rule="exact")
-                return fr, _fir_cutoff(fr, f)
-
-            lo = max(1, (n + q + 3) // 2)
-            hi = lo
-            fir_hi, cut_hi = design(hi)
-            while cut_hi > targets[n]:
-                lo, hi = hi, 2 * hi
-                fir_hi, cut_hi = design(hi)
-            while hi - lo > 1:
-                mid = (lo + hi) // 2
-                _, cut_mid = design(mid)
-                if cut_mid > targets[n]:
-                    lo = mid
-                else:
-                    hi = mid
-            fir_lo, cut_lo = design(lo)
-            fir_hi, cut_hi = design(hi)
-            fir, cut = ((fir_lo, cut_lo) if abs(cut_lo - targets[n]) < abs(cut_hi - targets[n])
-                        else (fir_hi, cut_hi))
+            tuned = design(order=n, cutoff=target, fs=fs, kind="central", kappa=kappa, mu=mu,
+                           q=q, rule="exact")
+            fir, cut = tuned.filter, tuned.cutoff
+        targets.append(float(target))
         filters.append(fir)
         chosen.append((fir.ntaps - 1) / fs)
-        achieved.append(cut)
+        achieved.append(float(cut))
     label = (f"central Jacobi κ={kappa:g} μ={mu:g} q={q} T="
              + "/".join(f"{T:g}" for T in chosen) + " s")
     return TunedJacobi(bank=FilterBank(tuple(filters), name=label), windows_s=tuple(chosen),
-                       cutoffs_hz=tuple(achieved), targets_hz=targets)
+                       cutoffs_hz=tuple(achieved), targets_hz=tuple(targets))
 
 
 @dataclass(frozen=True)
