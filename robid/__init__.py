@@ -1,1 +1,17 @@
-"""Robot dynamic identification with pluggable differentiators."""
+"""Robot dynamic identification with pluggable differentiators.
+
+>>> from robid import robots, simulate, identify      # doctest: +SKIP
+>>> robot = robots.TwoR()
+>>> data = simulate(robot, robot.reference_parameters, trajectory, fs=100.0)
+>>> res = identify(data, robot, model="mf-power", filters=..., bank=..., lsq="ols")
+"""
+
+from . import robots
+from .identify import MODELS, Identification, build_system, identify
+from .lsq import IdentifiabilityError, LSQResult, solve
+from .models import FilterSet, LinearSystem
+from .simulate import SimulationData, add_noise, simulate
+
+__all__ = ["MODELS", "FilterSet", "IdentifiabilityError", "Identification", "LSQResult",
+           "LinearSystem", "SimulationData", "add_noise", "build_system", "identify",
+           "robots", "simulate", "solve"]
