@@ -257,6 +257,7 @@ class CausalJacobi(_JacobiBase):
         FIRFilter
             Causal filter; ``delay = T xi`` (minus ``Ts/2`` for ``"midpoint"``).
         """
+        fs = check.real("fs", fs, low=0.0, low_open=True)
         xi_txt = f"xi={self._xi_value:.4g}"
         label = (f"causal Jacobi n={self.order} κ={self.kappa:g} μ={self.mu:g} q={self.q} "
                  f"T={self.window(fs):g}s {xi_txt} ({rule})")
@@ -300,7 +301,8 @@ class CentralJacobi(_JacobiBase):
         See :meth:`CausalJacobi.fir` for the rules (``"midpoint"`` is not offered: its
         taps sit between samples, so the centre would not be a sample).
         """
-        n_int = self.n_intervals(check.real("fs", fs, low=0.0, low_open=True))
+        fs = check.real("fs", fs, low=0.0, low_open=True)
+        n_int = self.n_intervals(fs)
         if n_int % 2:
             raise ValueError(f"a central differentiator needs an even number of sampling "
                              f"intervals in its window, got N={n_int} (T={n_int / fs:g} s)")

@@ -19,6 +19,9 @@ from .polynomials import log_weight
 
 RULES: tuple[str, ...] = ("trapezoidal", "midpoint", "simpson", "product", "exact")
 
+#: Relative floor of the fit weights (see :func:`fit_weights`).
+WEIGHT_FLOOR = 1e-10
+
 
 @dataclass(frozen=True)
 class KernelSpec:
@@ -59,19 +62,27 @@ def fit_weights(positions: NDArray[np.float64], half_width: float, mu: float,
     ``w`` vanishes or is singular, its mean over the half cell ``[0, hw]`` (or
     ``[1 - hw, 1]``), from the incomplete beta function. So the weights are finite and
     positive for every ``kappa, mu > -1``, and all equal for ``kappa = mu = 0`` (then the
-    weighted fit is the Savitzky–Golay filter).
+    weighted fit is the Savitzky–Golay filter). Weights below ``WEIGHT_FLOOR`` of the
+    peak are raised to it, which keeps the fit well conditioned for large exponents.
     """
     lw = log_weight(positions, mu, kappa)
-    ends = (positions == 0.0) | (positions == 1.0)
-    if np.any(ends):
-        log_beta = special.betaln(kappa + 1, mu + 1)
-        at0 = positions == 0.0
-        at1 = positions == 1.0
-        lw[at0] = (log_beta + np.log(special.betainc(kappa + 1, mu + 1, half_width))
-                   - np.log(half_width))
-        lw[at1] = (log_beta + np.log(special.betainc(mu + 1, kappa + 1, half_width))
-                   - np.log(half_width))
-    return np.asarray(np.exp(lw - lw.max()))
+    lw[positions == 0.0] = _log_end_mean(kappa, mu, half_width)
+    lw[positions == 1.0] = _log_end_mean(mu, kappa, half_width)
+    # Floor at WEIGHT_FLOOR of the peak: below it a sample's weight no longer matters to the
+    # fit, but a larger dynamic range would make the weighted basis ill-conditioned.
+    return np.asarray(np.maximum(np.exp(lw - lw.max()), WEIGHT_FLOOR))
+
+
+def _log_end_mean(a: float, b: float, hw: float) -> float:
+    """``log((1/hw) integral_0^hw u^a (1 - u)^b du)`` without under- or overflow.
+
+    ``integral = hw^(a+1) integral_0^1 s^a (1 - hw s)^b ds``; the last integral by
+    Gauss–Jacobi quadrature with weight ``s^a`` (its integrand is smooth).
+    """
+    x, w = special.roots_jacobi(_GAUSS_NODES, 0.0, a)
+    s = (x + 1) / 2
+    terms = np.log(w) + b * np.log1p(-hw * s) - (a + 1) * np.log(2.0)
+    return float(a * np.log(hw) + special.logsumexp(terms))
 
 
 def weighted_fit_taps(weights: NDArray[np.float64], order: int, degree: int,
@@ -88,11 +99,21 @@ def weighted_fit_taps(weights: NDArray[np.float64], order: int, degree: int,
     """
     ntaps = weights.size
     sw = np.sqrt(weights)
-    basis = legendre_design(ntaps, degree) * sw[:, None]
-    qmat, rmat = linalg.qr(basis, mode="economic", check_finite=False)
-    rhs = legendre_targets(order, degree, lags, ntaps, fs)  # (nlags, degree+1)
-    coef = linalg.solve_triangular(rmat, rhs.T, trans="T", check_finite=False)
-    return np.asarray(((qmat * sw[:, None]) @ coef).T)
+    design = legendre_design(ntaps, degree)
+    qmat, rmat = linalg.qr(design * sw[:, None], mode="economic", check_finite=False)
+    rhs = legendre_targets(order, degree, lags, ntaps, fs).T  # (degree+1, nlags)
+    qw = qmat * sw[:, None]
+
+    def solve(target: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.asarray(qw @ linalg.solve_triangular(rmat, target, trans="T",
+                                                       check_finite=False))
+
+    taps = solve(rhs)
+    # one step of iterative refinement: strongly varying weights (large kappa, mu on a
+    # short window) make the weighted basis ill-conditioned; the moment residual is
+    # measured on the unweighted basis and corrected once
+    taps += solve(rhs - design.T @ taps)
+    return np.asarray(taps.T)
 
 
 def newton_cotes_weights(n_intervals: int, rule: str) -> NDArray[np.float64]:
