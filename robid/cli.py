@@ -2,8 +2,9 @@
 
 Commands::
 
-    robid identify --dataset emps --data PATH [--model idim] [--differentiator butterworth|jacobi]
-                   [--matlab-compat] [--asymmetric] [--method ols|wls|lsmr]
+    robid identify --dataset emps --data PATH [--model idim|energy|power|mf-power]
+                   [--differentiator butterworth|jacobi] [--matlab-compat] [--asymmetric]
+                   [--method ols|wls|lsmr]
                    [--validate PATH2] [--simulate] [--json]
     robid reproduce NAME [--json] [--quick]
     robid reproduce --list
@@ -20,6 +21,7 @@ from collections.abc import Sequence
 from typing import Any, NoReturn
 
 DATASETS: tuple[str, ...] = ("emps",)
+MODELS: tuple[str, ...] = ("idim", "energy", "power", "mf-power")
 DIFFERENTIATORS: tuple[str, ...] = ("butterworth", "jacobi")
 METHODS: tuple[str, ...] = ("ols", "wls", "lsmr")
 
@@ -33,79 +35,55 @@ class _Parser(argparse.ArgumentParser):
         raise CLIError(f"{self.prog}: {message} (see --help)")
 
 
-def _models() -> dict[str, str]:
-    """Identification models available to ``identify`` (name -> description)."""
-    return {"idim": "inverse dynamic identification model (benchmark reference)"}
-
-
 def _identify(args: argparse.Namespace) -> int:
     from .datasets import load_emps
-    from .pipelines.emps import (
-        ButterworthCentralDifference,
-        Differentiation,
-        cross_test,
-        identify,
-        jacobi_bank,
-    )
-    from .robots.emps import EMPSRigid
+    from .pipelines.emps_models import EMPSStudy
 
-    models = _models()
-    if args.model not in models:
-        raise CLIError(f"unknown model {args.model!r}; available: {', '.join(models)}")
     run = load_emps(args.data)
-    robot = EMPSRigid(asymmetric=args.asymmetric)
     compat = bool(args.matlab_compat)
-    diff: Differentiation
-    if args.differentiator == "butterworth":
-        diff = ButterworthCentralDifference(matlab_compat=compat)
-    else:
-        diff = jacobi_bank(run.fs).bank
-    scale = "std" if compat else "spec"
-    ident = identify(run, robot=robot, differentiator=diff, matlab_compat=compat,
-                     method=args.method, residual_scale=scale)
-    res = ident.result
+    study = EMPSStudy(model=args.model, differentiator=args.differentiator,
+                      matlab_compat=compat, asymmetric=args.asymmetric, method=args.method)
+    fitted = study.fit(run)
+    robot = study.robot
     out: dict[str, Any] = {
         "model": args.model,
         "dataset": args.dataset,
         "data": str(args.data),
         "robot": type(robot).__name__ + (" (asymmetric friction)" if args.asymmetric else ""),
-        "differentiator": ident.differentiator,
+        "differentiator": fitted.label,
         "matlab_compat": compat,
         "method": args.method,
-        "residual_scale": "std(e), ddof=1" if scale == "std" else "||e||/sqrt(r-c)",
-        "parameters": {
-            name: {"estimate": float(v), "std": float(s), "relative_std_percent": float(r),
-                   "unit": unit}
-            for name, v, s, r, unit in zip(res.names, res.estimates, ident.std,
-                                           ident.relative_std_percent, robot.parameter_units,
-                                           strict=True)},
-        "cond": float(res.cond),
-        "relative_residual_percent": float(res.relative_residual_percent),
-        "n_equations": int(res.n_equations),
+        "residual_scale": ("std(e), ddof=1" if fitted.residual_scale == "std"
+                           else "||e||/sqrt(r-c)"),
+        "parameters": fitted.parameters(),
+        "cond": fitted.cond,
+        "relative_residual_percent": fitted.relative_residual_percent,
+        "n_equations": fitted.n_equations,
         "validation": None,
         "simulation": None,
     }
     runs = [("estimation", run)]
     if args.validate is not None:
         run2 = load_emps(args.validate)
-        ct = cross_test(ident, run2, diff, matlab_compat=compat)
+        pred = study.predict(fitted, run2)
         out["validation"] = {"data": str(args.validate),
-                             "relative_residual_percent": ct.relative_residual_percent,
-                             "cond": ct.cond, "n_equations": ct.n_equations}
+                             "relative_residual_percent": pred.relative_residual_percent,
+                             "cond": pred.cond, "n_equations": pred.n_equations}
         runs.append(("validation", run2))
     if args.simulate:
+        from .pipelines.emps import ButterworthCentralDifference
         from .pipelines.emps_simulation import simulate_closed_loop, simulation_errors
 
         ref = ButterworthCentralDifference(matlab_compat=compat)
         out["simulation"] = {
-            label: simulation_errors(simulate_closed_loop(r, res.estimates, robot=robot), r,
-                                     ref).as_dict()
+            label: simulation_errors(simulate_closed_loop(r, fitted.estimates, robot=robot),
+                                     r, ref).as_dict()
             for label, r in runs}
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
     print(f"EMPS {args.model.upper()}-{args.method.upper()}  data: {args.data}")
-    print(f"differentiator: {ident.differentiator}  matlab_compat: {compat}  "
+    print(f"differentiator: {fitted.label}  matlab_compat: {compat}  "
           f"std scale: {out['residual_scale']}")
     print(f"{'parameter':<10} {'unit':<6} {'estimate':>12} {'std':>10} {'rel. std %':>10}")
     for name, p in out["parameters"].items():
@@ -170,7 +148,9 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--dataset", required=True, choices=DATASETS,
                        help="data format (emps: EMPS benchmark .mat/.csv/.npz)")
     ident.add_argument("--data", required=True, help="estimation run file")
-    ident.add_argument("--model", default="idim", help="identification model (default idim)")
+    ident.add_argument("--model", default="idim", choices=MODELS,
+                       help="identification model: idim (benchmark processing), energy, "
+                            "power, mf-power (modulating functions + power)")
     ident.add_argument("--differentiator", default="butterworth", choices=DIFFERENTIATORS,
                        help="butterworth: benchmark reference (Butterworth 4 @ 100 Hz + "
                             "central differences); jacobi: central Jacobi kappa=mu=2, q=2 "
