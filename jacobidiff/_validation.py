@@ -71,7 +71,8 @@ def signal(name: str, x: Any, *, axis: int, min_length: int = 1) -> NDArray[np.f
         arr = arr.astype(np.float64, copy=False)
     if not np.all(np.isfinite(arr)):
         bad = np.flatnonzero(~np.isfinite(arr.ravel()))[0]
-        raise ValueError(f"{name} must be finite; found {arr.ravel()[bad]!r} at flat index {bad}")
+        raise ValueError(f"{name} must be finite; found {arr.ravel()[bad].item()!r} at flat "
+                         f"index {bad}")
     if arr.shape[axis] < min_length:
         raise ValueError(f"{name} needs at least {min_length} samples along axis {axis}, "
                          f"got {arr.shape[axis]}")

@@ -308,11 +308,16 @@ class FIRFilter(Filter):
         The realization is causal: for ``lead > 0`` its output lags :meth:`apply` by
         ``lead`` samples.
         """
+        import warnings
+
         from scipy import signal
 
         den = np.zeros(self.ntaps)
         den[0] = 1.0
-        return signal.dlti(self.taps, den, dt=1.0 / self.fs_hz)
+        with warnings.catch_warnings():
+            # leading zero taps (a kernel vanishing at the newest end) are exact, not noise
+            warnings.simplefilter("ignore", signal.BadCoefficients)
+            return signal.dlti(self.taps, den, dt=1.0 / self.fs_hz)
 
     def to_control(self) -> control.TransferFunction:
         """Causal realization as a python-control ``TransferFunction``.
