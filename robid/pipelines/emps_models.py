@@ -159,7 +159,7 @@ class EMPSStudy:
         if self.model == "energy":
             kwargs["intervals"] = ENERGY_INTERVAL
         if self.model == "mf-power":
-            from modfunc import Bank
+            from modfunc.bank import Bank
 
             kwargs["bank"] = Bank.normalized_jmf(MF_INTERVAL, l=range(10, 21), k=(0,))
             kwargs["intervals"] = MF_INTERVAL

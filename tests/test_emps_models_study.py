@@ -1,0 +1,83 @@
+"""Every identification model x differentiator on the EMPS runs (EMPSStudy)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robid.datasets import EMPSRun, find_emps_file, load_emps
+from robid.pipelines.emps_models import DIFFERENTIATORS, MODELS, EMPSModelResult, EMPSStudy
+
+REFERENCE = np.array([95.1089, 203.5034, 20.3935, -3.1648])
+
+
+def _data(name: str) -> Path:
+    try:
+        return find_emps_file(name)
+    except FileNotFoundError as exc:
+        pytest.skip(f"EMPS benchmark data not available: {exc}")
+
+
+@pytest.fixture(scope="module")
+def run1() -> EMPSRun:
+    return load_emps(_data("DATA_EMPS.mat"))
+
+
+@pytest.fixture(scope="module")
+def fits(run1: EMPSRun) -> dict[tuple[str, str], EMPSModelResult]:
+    return {(m, d): EMPSStudy(m, d).fit(run1) for m in MODELS for d in DIFFERENTIATORS}
+
+
+def test_study_reproduces_the_reference_idim(fits: dict[tuple[str, str], EMPSModelResult]
+                                             ) -> None:
+    ref = fits[("idim", "butterworth")]
+    assert np.round(ref.estimates, 4).tolist() == REFERENCE.tolist()
+    assert ref.residual_scale == "std"
+
+
+def test_all_models_agree_on_the_inertia_and_friction(
+        fits: dict[tuple[str, str], EMPSModelResult]) -> None:
+    for (model, diff), fit in fits.items():
+        assert fit.names == ("M", "Fv", "Fc", "OF"), (model, diff)
+        assert fit.estimates[0] == pytest.approx(REFERENCE[0], rel=0.01), (model, diff)
+        assert fit.estimates[1] == pytest.approx(REFERENCE[1], rel=0.06), (model, diff)
+        assert fit.estimates[2] == pytest.approx(REFERENCE[2], rel=0.06), (model, diff)
+        assert np.all(fit.relative_std_percent < 2.0)
+        assert 20.0 < fit.cond < 50.0 and fit.relative_residual_percent < 5.0
+        np.testing.assert_allclose(fit.relative_std_percent,
+                                   100 * fit.std / np.abs(fit.estimates), rtol=1e-12)
+        # the differentiator matters little once both have the same bandwidth
+        other = fits[(model, "jacobi" if diff == "butterworth" else "butterworth")]
+        np.testing.assert_allclose(fit.estimates[:3], other.estimates[:3], rtol=2e-3)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_predicting_the_fitted_run_gives_the_fit_residual(run1: EMPSRun, model: str,
+                                                          fits: dict[tuple[str, str],
+                                                                     EMPSModelResult]) -> None:
+    study = EMPSStudy(model, "butterworth")
+    fit = fits[(model, "butterworth")]
+    pred = study.predict(fit, run1)
+    assert pred.relative_residual_percent == pytest.approx(fit.relative_residual_percent,
+                                                           rel=1e-9)
+    assert pred.cond == pytest.approx(fit.cond, rel=1e-9)
+    assert pred.n_equations == fit.n_equations
+
+
+def test_cross_test_on_the_validation_run(fits: dict[tuple[str, str], EMPSModelResult]) -> None:
+    run2 = load_emps(_data("DATA_EMPS_PULSES.mat"))
+    for model in MODELS:
+        pred = EMPSStudy(model, "butterworth").predict(fits[(model, "butterworth")], run2)
+        assert 2.0 < pred.relative_residual_percent < 8.0
+        assert 20.0 < pred.cond < 50.0
+
+
+def test_study_validation(run1: EMPSRun, fits: dict[tuple[str, str], EMPSModelResult]) -> None:
+    with pytest.raises(ValueError, match="model must be one of"):
+        EMPSStudy("dnn")
+    with pytest.raises(ValueError, match="differentiator must be one of"):
+        EMPSStudy("idim", "euler")
+    with pytest.raises(ValueError, match="do not belong to this study's robot"):
+        EMPSStudy("idim", asymmetric=True).predict(fits[("idim", "butterworth")], run1)
