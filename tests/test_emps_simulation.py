@@ -100,7 +100,7 @@ def test_reference_parameters_resimulate_both_runs(run1: EMPSRun, run2: EMPSRun)
     e1 = simulation_errors(simulate_closed_loop(run1, X), run1)
     e2 = simulation_errors(simulate_closed_loop(run2, X), run2)
     for e in (e1, e2):
-        assert e.position < 0.01 and e.velocity < 1.0
+        assert e.position < 0.01 and e.velocity < 1.0 and e.tracking < 2.0
         assert e.force < 10.0 and e.acceleration < 25.0
     # an extra command delay degrades the fit on both runs (documented default: none)
     late = BenchmarkController.from_run(run2, delay_samples=1)

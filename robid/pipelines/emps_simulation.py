@@ -224,17 +224,22 @@ class SimulationErrors:
 
     ``100 ||sim - meas|| / ||meas||`` over samples ``skip ..`` of the run for position,
     velocity, acceleration (measured ones estimated by ``differentiator``) and force.
+    Because the loop tracks the same reference in both, the position error is tiny; the
+    tracking error ``qg - q`` is the sharper test: ``tracking`` is
+    ``100 ||(qg - q_sim) - (qg - qm)|| / ||qg - qm||``.
     """
 
     position: float
     velocity: float
     acceleration: float
     force: float
+    tracking: float
 
     def as_dict(self) -> dict[str, float]:
-        """``{"position": ..., "velocity": ..., "acceleration": ..., "force": ...}`` (%)."""
+        """``{"position", "velocity", "acceleration", "force", "tracking"}`` (%)."""
         return {"position": self.position, "velocity": self.velocity,
-                "acceleration": self.acceleration, "force": self.force}
+                "acceleration": self.acceleration, "force": self.force,
+                "tracking": self.tracking}
 
 
 def simulation_errors(sim: ClosedLoopSimulation, run: EMPSRun,
@@ -250,4 +255,5 @@ def simulation_errors(sim: ClosedLoopSimulation, run: EMPSRun,
         return 100.0 * float(np.linalg.norm(a[ok] - b[ok]) / np.linalg.norm(b[ok]))
 
     return SimulationErrors(position=rel(sim.q, run.qm), velocity=rel(sim.qd, qd),
-                            acceleration=rel(sim.qdd, qdd), force=rel(sim.force, run.force))
+                            acceleration=rel(sim.qdd, qdd), force=rel(sim.force, run.force),
+                            tracking=rel(run.qg - sim.q, run.qg - run.qm))
