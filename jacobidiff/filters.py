@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validation as check
-from ._convolution import valid_convolve
+from ._convolution import aligned_convolve, valid_convolve
 from .moments import exactness_degree as _exactness_degree
 
 if TYPE_CHECKING:
@@ -244,17 +244,21 @@ class FIRFilter(Filter):
         check.choice("edges", edges, EDGE_MODES)
         arr = check.signal("x", x, axis=axis)
         length = arr.shape[axis]
-        k = self.ntaps - 1
-        valid = valid_convolve(arr, self.taps, axis)  # output indices k - lead .. L-1-lead
-        first = k - self.lead
+        first = self.ntaps - 1 - self.lead  # first output with a complete window
+        stop = max(first, length - self.lead)  # one past the last one
+        out = aligned_convolve(arr, self.taps, self.lead, axis)
         if edges == "trim":
-            index = np.arange(first, first + valid.shape[axis])
-            return TrimmedEstimate(t=index / self.fs_hz - self.delay_s, y=valid, samples=index)
-        out_shape = list(arr.shape)
-        out = np.full(out_shape, np.nan, dtype=valid.dtype)
-        body = [slice(None)] * arr.ndim
-        body[axis] = slice(first, first + valid.shape[axis])
-        out[tuple(body)] = valid
+            index = np.arange(first, stop)
+            keep = [slice(None)] * arr.ndim
+            keep[axis] = slice(first, stop)
+            return TrimmedEstimate(t=index / self.fs_hz - self.delay_s, y=out[tuple(keep)],
+                                   samples=index)
+        head = [slice(None)] * arr.ndim
+        head[axis] = slice(0, min(first, length))
+        out[tuple(head)] = np.nan
+        tail = [slice(None)] * arr.ndim
+        tail[axis] = slice(stop, length)
+        out[tuple(tail)] = np.nan
         if edges == "shrink":
             self._fill_edges(arr, out, axis, length)
         return out

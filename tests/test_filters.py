@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -97,12 +99,12 @@ def test_stream_equals_batch(central: bool, ntaps_half: int, ndim: int, cuts: li
     f = d.fir(1000.0, rule="exact")
     rng = np.random.default_rng(seed)
     length = 400
-    shape = (2, 3)[: ndim - 1] + (length,)
+    shape = (*(2, 3)[:ndim - 1], length)
     x = rng.standard_normal(shape)
     batch = f.apply(x, axis=-1)
     s = f.stream(axis=-1)
     bounds = [0, *sorted(cuts), length]
-    parts = [s.push(x[..., a:b]) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+    parts = [s.push(x[..., a:b]) for a, b in itertools.pairwise(bounds)]
     parts.append(s.finish())
     streamed = np.concatenate(parts, axis=-1)
     assert streamed.shape == batch.shape
