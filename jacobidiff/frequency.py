@@ -113,9 +113,18 @@ class FrequencyResponse:
 
     @property
     def phase(self) -> NDArray[np.float64]:
-        """Unwrapped phase in radians (points with ``H = 0`` take their nearest neighbour's)."""
-        ang = _fill_undefined(np.angle(self.complex), self._defined)
-        return np.asarray(np.unwrap(ang))
+        """Unwrapped phase in radians.
+
+        Points with ``H = 0`` take their nearest neighbour's value. The branch is fixed by
+        the ideal differentiator: the phase at the first grid point is within ``pi`` of
+        ``n pi / 2 - w d`` (so a differentiator starts near ``n * 90°``).
+        """
+        ang = np.unwrap(_fill_undefined(np.angle(self.complex), self._defined))
+        if ang.size:
+            w0 = float(self.omega[0])
+            expected = self.order * np.pi / 2 - w0 * self.delay
+            ang = ang + 2 * np.pi * np.round((expected - ang[0]) / (2 * np.pi))
+        return np.asarray(ang)
 
     @property
     def phase_deg(self) -> NDArray[np.float64]:
@@ -126,21 +135,27 @@ class FrequencyResponse:
     def group_delay(self) -> NDArray[np.float64]:
         """Group delay ``-d(arg H)/dw`` in seconds.
 
-        Computed from the complex response as ``-Im(H' conj(H)) / |H|^2`` with ``H'`` the
-        second-order finite-difference derivative on the grid, so phase jumps of 180° at
-        real sign changes do not produce spikes. Where ``H = 0`` (0 Hz for a
-        differentiator) the value of the nearest defined point is used. Needs at least two
-        grid points (a single point gives ``nan``).
+        Computed from phase *differences* of neighbouring points,
+        ``-arg(H_{k+1} conj(H_{k-1})) / (w_{k+1} - w_{k-1})`` (one-sided at the ends), which
+        is exact for a linear phase whatever the magnitude does and never needs an
+        unwrapped phase. Where ``H = 0`` (0 Hz for a differentiator) the value of the
+        nearest defined point is used; across an exact sign change of ``H`` the value is a
+        spike, as the group delay is undefined there. Needs at least two grid points (a
+        single point gives ``nan``).
         """
         if self.f_hz.size < 2:
             return np.full(self.f_hz.shape, np.nan)
-        h = self.complex
-        dh = np.gradient(h, self.omega)
         defined = self._defined
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tau = -np.imag(dh * np.conj(h)) / np.abs(h) ** 2
-        tau = np.where(defined, tau, 0.0)
-        return _fill_undefined(np.asarray(tau, dtype=float), defined)
+        h = np.where(defined, self.complex, 0.0)
+        w = self.omega
+        idx = np.flatnonzero(defined)
+        tau = np.zeros(w.shape)
+        if idx.size >= 2:
+            hd, wd = h[idx], w[idx]
+            lo = np.concatenate([[0], np.arange(hd.size - 2), [hd.size - 2]])
+            hi = np.concatenate([[1], np.arange(2, hd.size), [hd.size - 1]])
+            tau[idx] = -np.angle(hd[hi] * np.conj(hd[lo])) / (wd[hi] - wd[lo])
+        return _fill_undefined(tau, defined)
 
     @property
     def normalized_amplitude(self) -> NDArray[np.float64]:

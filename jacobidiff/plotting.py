@@ -59,7 +59,8 @@ def bode_plot(items: Sequence[Filter | FrequencyResponse] | Filter | FrequencyRe
               f_hz: ArrayLike | None = None, *, units: str = "Hz", magnitude: str = "dB",
               ideal: bool = True, log_frequency: bool = False, phase: bool = True,
               axes: Any = None, title: str | None = None,
-              labels: Sequence[str] | None = None) -> tuple[Figure, Any]:
+              labels: Sequence[str] | None = None, db_range: float = 160.0
+              ) -> tuple[Figure, Any]:
     """Overlay the Bode plots of filters and responses with the ideal ``(j w)^n`` reference.
 
     Parameters
@@ -86,6 +87,8 @@ def bode_plot(items: Sequence[Filter | FrequencyResponse] | Filter | FrequencyRe
         Figure title.
     labels : sequence of str, optional
         Legend entries (default: each filter's name).
+    db_range : float, default 160
+        Span of the dB axis below the largest magnitude drawn (``magnitude="dB"``).
 
     Returns
     -------
@@ -151,6 +154,12 @@ def bode_plot(items: Sequence[Filter | FrequencyResponse] | Filter | FrequencyRe
             ax[0].plot(fgrid * scale, mag, "k--", lw=0.9, label=f"ideal (jω)^{n}")
             if phase:
                 ax[1].plot(fgrid * scale, np.full_like(fgrid, 90.0 * n), "k--", lw=0.9)
+    if magnitude == "dB":
+        tops = [float(np.nanmax(np.where(np.isfinite(r.magnitude_db), r.magnitude_db, np.nan)))
+                for r in resp if np.any(np.isfinite(r.magnitude_db))]
+        if tops:
+            top = max(tops)
+            ax[0].set_ylim(top - db_range, top + 10.0)
     ax[0].set_ylabel({"dB": "magnitude (dB)", "normalized": "|H| / |ω|^n",
                       "linear": "|H|"}[magnitude])
     ax[0].grid(True, alpha=0.3)
