@@ -81,3 +81,20 @@ def test_study_validation(run1: EMPSRun, fits: dict[tuple[str, str], EMPSModelRe
         EMPSStudy("idim", "euler")
     with pytest.raises(ValueError, match="do not belong to this study's robot"):
         EMPSStudy("idim", asymmetric=True).predict(fits[("idim", "butterworth")], run1)
+
+
+def test_docs_table_is_the_generated_one() -> None:
+    """docs/emps.md holds exactly what figures/emps_comparison.py generates."""
+    import importlib.util
+
+    _data("DATA_EMPS.mat")
+    _data("DATA_EMPS_PULSES.mat")
+    root = Path(__file__).resolve().parents[1]
+    spec = importlib.util.spec_from_file_location("emps_comparison",
+                                                  root / "figures" / "emps_comparison.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    text = (root / "docs" / "emps.md").read_text()
+    block = text.split(module.BEGIN, 1)[1].split(module.END, 1)[0]
+    assert block == "\n" + module.build_table()
