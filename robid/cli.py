@@ -111,10 +111,9 @@ def _reproduce(args: argparse.Namespace) -> int:
         if args.name is not None:
             raise CLIError("reproduce: give either NAME or --list, not both")
         for name in sorted(STUDIES):
-            doc = (getattr(STUDIES[name], "title", "") or
-                   (type(STUDIES[name]).__doc__ or "").strip().splitlines()[0:1] or [""])
-            title = doc if isinstance(doc, str) else doc[0]
-            print(f"{name}\t{title}".rstrip())
+            study = STUDIES[name]
+            text = getattr(study, "description", None) or getattr(study, "title", None) or ""
+            print(f"{name}\t{text}".rstrip())
         return 0
     if args.name is None:
         raise CLIError("reproduce: give a study NAME or --list")

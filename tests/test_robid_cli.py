@@ -151,6 +151,17 @@ def test_reproduce_command() -> None:
     assert listing.returncode == 0, listing.stderr
     names = [line.split("\t")[0] for line in listing.stdout.splitlines()]
     assert names == sorted(STUDIES)
+    for line in listing.stdout.splitlines():
+        name, text = line.split("\t")
+        assert text == STUDIES[name].description
     _fails_cleanly(_robid("reproduce", "no-such-study"), "unknown study 'no-such-study'")
     _fails_cleanly(_robid("reproduce"), "give a study NAME or --list")
     _fails_cleanly(_robid("reproduce", names[0], "--list"), "not both")
+    if "pendulum" in STUDIES:  # the quickest study: run it end to end, JSON and table
+        proc = _robid("reproduce", "pendulum", "--quick", "--json")
+        assert proc.returncode == 0, proc.stderr
+        out = json.loads(proc.stdout)
+        assert out["study"] == "pendulum" and out["quick"] is True
+        table = _robid("reproduce", "pendulum", "--quick")
+        assert table.returncode == 0 and table.stdout.strip()
+        assert table.stdout == STUDIES["pendulum"].render(out) + "\n"
