@@ -164,7 +164,7 @@ def _tune_window(kind: str, order: int, target: float, fs: float, kappa: float, 
     achieved = fc(N)
     if math.isnan(achieved):
         raise ValueError(f"cutoff {target:g} Hz is not reachable at fs={fs:g} Hz")
-    if achieved < target and abs(achieved - target) > 0.5 * target:
+    if achieved < 0.9 * target and math.isnan(fc(N - step)):
         raise ValueError(f"cutoff {target:g} Hz is too high for fs={fs:g} Hz with this design: "
                          f"the shortest realizable window (N={N}) reaches {achieved:g} Hz")
     design_obj = _make(kind, order, kappa, mu, q, xi, N)
@@ -211,6 +211,12 @@ def design(order: int, cutoff: float, fs: float, kind: Kind = "causal", kappa: f
     Returns
     -------
     Design
+
+    Raises
+    ------
+    ValueError
+        For invalid parameters, or when even the shortest realizable window has a
+        cutoff more than 10 % below the target (the target is too high for ``fs``).
 
     Examples
     --------

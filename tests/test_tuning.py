@@ -1,0 +1,116 @@
+"""Tuning to a target cutoff (SPEC §7)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from jacobidiff import (
+    ButterworthDifference,
+    CausalJacobi,
+    CentralJacobi,
+    Design,
+    SavitzkyGolay,
+    design,
+    match_cutoff,
+)
+
+
+def realized_cutoff(kind: str, n: int, N: int, fs: float, **kw: float) -> float:
+    cls = CentralJacobi if kind == "central" else CausalJacobi
+    return cls(order=n, N=N, **kw).fir(fs, rule="exact").cutoff()  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("kind", ["causal", "central"])
+@pytest.mark.parametrize("order", [0, 1, 2, 3, 4])
+@pytest.mark.parametrize("fs", [100.0, 1000.0, 10000.0])
+def test_achieved_cutoff_within_one_window_step(kind: str, order: int, fs: float) -> None:
+    target = 0.061 * fs  # deliberately not a round cutoff
+    dsg = design(order=order, cutoff=target, fs=fs, kind=kind, kappa=2.0, mu=2.0, q=2)
+    step = 2 if kind == "central" else 1
+    assert dsg.filter.ntaps == dsg.N + 1 and dsg.T == pytest.approx(dsg.N / fs)
+    # recompute the neighbours independently of the search
+    here = realized_cutoff(kind, order, dsg.N, fs, kappa=2.0, mu=2.0, q=2)
+    longer = realized_cutoff(kind, order, dsg.N + step, fs, kappa=2.0, mu=2.0, q=2)
+    shorter = realized_cutoff(kind, order, dsg.N - step, fs, kappa=2.0, mu=2.0, q=2)
+    assert dsg.cutoff == pytest.approx(here, rel=1e-12)
+    assert dsg.step_cutoffs == pytest.approx((longer, shorter), rel=1e-12)
+    assert longer < here < shorter
+    assert abs(here - target) <= abs(longer - target)
+    assert abs(here - target) <= abs(shorter - target)
+    assert abs(here - target) <= (shorter - longer) / 2
+
+
+def test_reference_points_of_the_source_at_100_hz() -> None:
+    # the source picked T = 0.16 / 0.24 / 0.28 s by eye for an 8 Hz Butterworth; the -3 dB
+    # definition picks windows of the same size (within 0.04 s)
+    for order, source_T in ((0, 0.16), (1, 0.24), (2, 0.28)):
+        dsg = design(order=order, cutoff=8.0, fs=100.0, kind="central", kappa=2.0, mu=2.0, q=2,
+                     rule="trapezoidal")
+        assert abs(dsg.T - source_T) <= 0.081
+        assert dsg.relative_error == pytest.approx((dsg.cutoff - 8.0) / 8.0)
+
+
+def test_design_reports_bounds_and_delay() -> None:
+    dsg = design(order=1, cutoff=8.0, fs=100.0, kind="central", kappa=2.0, mu=2.0, q=2,
+                 rule="exact")
+    assert isinstance(dsg, Design) and dsg.target == 8.0
+    assert dsg.delay == 0.0 and dsg.filter.lead == dsg.N // 2
+    assert dsg.noise_l2 == pytest.approx(np.sqrt(np.sum(dsg.filter.taps ** 2)))
+    assert dsg.noise_l1 == dsg.bounds.noise_l1
+    causal = design(order=2, cutoff=25.0, fs=1000.0, kind="causal", kappa=2.0, mu=2.0, q=1,
+                    rule="trapezoidal")
+    assert causal.delay == pytest.approx(causal.T * causal.design.xi_value)  # type: ignore[attr-defined]
+
+
+def test_minimize_search_picks_the_best_admissible_candidate() -> None:
+    kappas, qs = (0.0, 1.0, 2.0), (0, 1, 2)
+    best = design(order=1, cutoff=20.0, fs=500.0, kind="causal", minimize="noise_l2",
+                  kappas=kappas, qs=qs)
+    assert best.cutoff >= 20.0
+    for k in kappas:
+        for q in qs:
+            cand = design(order=1, cutoff=20.0, fs=500.0, kind="causal", kappa=k, mu=k, q=q)
+            if cand.cutoff >= 20.0:
+                assert best.noise_l2 <= cand.noise_l2 * (1 + 1e-12)
+    fast = design(order=1, cutoff=20.0, fs=500.0, kind="causal", minimize="delay",
+                  kappas=kappas, qs=qs)
+    assert fast.delay <= best.delay
+
+
+def test_bad_targets() -> None:
+    with pytest.raises(ValueError, match="cutoff"):
+        design(order=1, cutoff=60.0, fs=100.0)
+    with pytest.raises(ValueError, match="kind"):
+        design(order=1, cutoff=8.0, fs=100.0, kind="acausal")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="too high"):
+        design(order=2, cutoff=45.0, fs=100.0, kind="central", q=2)
+    with pytest.raises(ValueError, match="minimize"):
+        design(order=1, cutoff=8.0, fs=100.0, minimize="taps")  # type: ignore[arg-type]
+
+
+def test_match_cutoff_continuous_and_integer() -> None:
+    m = match_cutoff(lambda fb: ButterworthDifference(2, 6, fb).realize(100.0), 8.0, 1.0, 45.0)
+    assert m.cutoff == pytest.approx(8.0, rel=1e-9) and m.parameter > 8.0
+    # Savitzky-Golay window length: odd lattice, cutoff decreases with the window
+    def sg(wl: float) -> SavitzkyGolay:
+        return SavitzkyGolay(order=1, window_length=int(wl), polyorder=3)
+
+    s = match_cutoff(lambda wl: sg(wl).realize(100.0), 8.0, 7, 101, integer_step=2,
+                     increasing=False)
+    wl = int(s.parameter)
+    assert wl % 2 == 1
+    near = [sg(w).realize(100.0).cutoff() for w in (wl - 2, wl, wl + 2)]
+    assert abs(near[1] - 8.0) <= min(abs(near[0] - 8.0), abs(near[2] - 8.0))
+    with pytest.raises(ValueError, match="outside"):
+        match_cutoff(lambda fb: ButterworthDifference(2, 6, fb).realize(100.0), 60.0, 1.0, 45.0)
+
+
+def test_cutoff_monotone_in_window_for_source_designs() -> None:
+    for n in range(5):
+        fcs = [realized_cutoff("causal", n, N, 1000.0, kappa=2.0, mu=2.0, q=1)
+               for N in range(n + 3, 120, 7)]
+        assert np.all(np.diff(fcs) < 0)
+        assert not any(math.isnan(v) for v in fcs)
