@@ -44,7 +44,8 @@ def build_table() -> str:
         proc = ("MATLAB-compatible, std(e)" if study.matlab_compat and study.model == "idim"
                 else "scipy defaults, ‖e‖/√(r−c)")
         diff = "Butterworth + central diff." if study.differentiator == "butterworth" else (
-            "central Jacobi (" + fit.label.split("T=")[1] + ")")
+            "central Jacobi (" + fit.label.split("T=")[1] + (
+                ", source's" if study.differentiator == "jacobi-source" else ", tuned") + ")")
         lines.append(
             f"| {study.model} | {diff} | {proc} | " + " | ".join(_cell(fit, i) for i in range(4))
             + f" | {fit.cond:.4f} | {fit.relative_residual_percent:.4f} | {fit.n_equations} | "

@@ -3,8 +3,8 @@
 Commands::
 
     robid identify --dataset emps --data PATH [--model idim|energy|power|mf-power]
-                   [--differentiator butterworth|jacobi] [--matlab-compat] [--asymmetric]
-                   [--method ols|wls|lsmr]
+                   [--differentiator butterworth|jacobi|jacobi-source] [--matlab-compat]
+                   [--asymmetric] [--method ols|wls|lsmr]
                    [--validate PATH2] [--simulate] [--json]
     robid reproduce NAME [--json] [--quick]
     robid reproduce --list
@@ -22,7 +22,7 @@ from typing import Any, NoReturn
 
 DATASETS: tuple[str, ...] = ("emps",)
 MODELS: tuple[str, ...] = ("idim", "energy", "power", "mf-power")
-DIFFERENTIATORS: tuple[str, ...] = ("butterworth", "jacobi")
+DIFFERENTIATORS: tuple[str, ...] = ("butterworth", "jacobi", "jacobi-source")
 METHODS: tuple[str, ...] = ("ols", "wls", "lsmr")
 
 
@@ -153,7 +153,8 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--differentiator", default="butterworth", choices=DIFFERENTIATORS,
                        help="butterworth: benchmark reference (Butterworth 4 @ 100 Hz + "
                             "central differences); jacobi: central Jacobi kappa=mu=2, q=2 "
-                            "tuned to the same bandwidth")
+                            "tuned to the same bandwidth; jacobi-source: the same with the "
+                            "source's windows 0.1/0.2/0.24 s")
     ident.add_argument("--matlab-compat", action="store_true",
                        help="MATLAB filtfilt padding and decimate sample phase, std(e) as "
                             "residual scale (reproduces the published values); default: "

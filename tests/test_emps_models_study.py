@@ -27,7 +27,8 @@ def run1() -> EMPSRun:
 
 @pytest.fixture(scope="module")
 def fits(run1: EMPSRun) -> dict[tuple[str, str], EMPSModelResult]:
-    return {(m, d): EMPSStudy(m, d).fit(run1) for m in MODELS for d in DIFFERENTIATORS}
+    return {(m, d): EMPSStudy(m, d).fit(run1) for m in MODELS for d in DIFFERENTIATORS
+            if d != "jacobi-source"}
 
 
 def test_study_reproduces_the_reference_idim(fits: dict[tuple[str, str], EMPSModelResult]
@@ -72,6 +73,19 @@ def test_cross_test_on_the_validation_run(fits: dict[tuple[str, str], EMPSModelR
         pred = EMPSStudy(model, "butterworth").predict(fits[(model, "butterworth")], run2)
         assert 2.0 < pred.relative_residual_percent < 8.0
         assert 20.0 < pred.cond < 50.0
+
+
+def test_source_windows_are_too_long_for_this_data(
+        run1: EMPSRun, fits: dict[tuple[str, str], EMPSModelResult]) -> None:
+    """The source's windows (0.1/0.2/0.24 s) cut at 7-14 Hz: the 100 Hz dynamics are lost."""
+    from robid.pipelines.emps import jacobi_bank
+    from robid.pipelines.emps_models import SOURCE_WINDOWS
+
+    tuned = jacobi_bank(run1.fs, windows_s=SOURCE_WINDOWS)
+    assert max(tuned.cutoffs_hz) < 15.0
+    src = EMPSStudy("idim", "jacobi-source").fit(run1)
+    assert src.relative_residual_percent > 5 * fits[("idim", "jacobi")].relative_residual_percent
+    assert abs(src.estimates[0] / REFERENCE[0] - 1) > 0.05
 
 
 def test_study_validation(run1: EMPSRun, fits: dict[tuple[str, str], EMPSModelResult]) -> None:

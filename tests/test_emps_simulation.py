@@ -117,3 +117,19 @@ def test_simulation_input_validation(run1: EMPSRun) -> None:
         simulate_closed_loop(run1, [95.0, 200.0, 20.0, 0.0], substeps=0)
     with pytest.raises(ValueError, match="kp must be in"):
         BenchmarkController(kp=-1.0, kv=1.0, gtau=1.0)
+
+
+def test_asymmetric_model_with_equal_branches_simulates_like_the_symmetric_one(
+        run2: EMPSRun) -> None:
+    """[M, Fv, Fv, Fc + OF, Fc - OF] has the same friction law and stiction band as
+    [M, Fv, Fc, OF] (band [OF - Fc, OF + Fc] in both)."""
+    M, Fv, Fc, OF = 95.0, 203.0, 20.4, -3.2
+    n = 3000
+    short = EMPSRun(t=run2.t[:n], qm=run2.qm[:n], qg=run2.qg[:n], vir=run2.vir[:n],
+                    gtau=run2.gtau, kp=run2.kp, kv=run2.kv, pulses=run2.pulses[:n]
+                    if run2.pulses is not None else None)
+    sym = simulate_closed_loop(short, [M, Fv, Fc, OF])
+    asym = simulate_closed_loop(short, [M, Fv, Fv, Fc + OF, Fc - OF],
+                                robot=EMPSRigid(asymmetric=True))
+    np.testing.assert_allclose(asym.q, sym.q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(asym.force, sym.force, rtol=1e-9, atol=1e-9)

@@ -8,8 +8,9 @@
 Differentiators: ``"butterworth"`` (the benchmark's Butterworth 4 @ 100 Hz + central
 differences; :class:`jacobidiff.ButterworthDifference` for the non-IDIM models) or
 ``"jacobi"`` (central Jacobi ``kappa = mu = 2``, ``q = 2``, windows tuned to the same
-cutoffs, :func:`robid.pipelines.emps.jacobi_bank`). The force is never pre-filtered
-(identity filter), as in the benchmark.
+cutoffs, :func:`robid.pipelines.emps.jacobi_bank`) or ``"jacobi-source"`` (the same
+differentiators with the source's windows 0.1 / 0.2 / 0.24 s, :data:`SOURCE_WINDOWS`).
+The force is never pre-filtered (identity filter), as in the benchmark.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from .emps import (
     ButterworthCentralDifference,
     Differentiation,
     EMPSIdentification,
+    FilterBank,
     identify,
     idim_system,
     jacobi_bank,
@@ -36,7 +38,10 @@ from .emps import (
 Array = NDArray[np.float64]
 
 MODELS: tuple[str, ...] = ("idim", "energy", "power", "mf-power")
-DIFFERENTIATORS: tuple[str, ...] = ("butterworth", "jacobi")
+DIFFERENTIATORS: tuple[str, ...] = ("butterworth", "jacobi", "jacobi-source")
+#: Windows (s) of the source's central Jacobi differentiators on the EMPS, orders 0..2
+#: (§3.5.6, chosen there for a 60 Hz Butterworth).
+SOURCE_WINDOWS: tuple[float, ...] = (0.1, 0.2, 0.24)
 
 #: Interval of the energy model and of the modulating functions, s (10 samples at 1 kHz:
 #: the decimation period, as in the source).
@@ -106,7 +111,7 @@ class EMPSStudy:
     Parameters
     ----------
     model : {"idim", "energy", "power", "mf-power"}
-    differentiator : {"butterworth", "jacobi"}
+    differentiator : {"butterworth", "jacobi", "jacobi-source"}
     matlab_compat : bool
         IDIM only: MATLAB ``filtfilt``/``decimate`` conventions and the ``std(e)``
         residual scale (reproduces the published values); otherwise scipy defaults and
@@ -136,6 +141,11 @@ class EMPSStudy:
     def _differentiation(self, fs: float) -> Differentiation:
         if self.differentiator == "butterworth":
             return ButterworthCentralDifference(matlab_compat=self.matlab_compat)
+        return self._jacobi(fs)
+
+    def _jacobi(self, fs: float) -> FilterBank:
+        if self.differentiator == "jacobi-source":
+            return jacobi_bank(fs, windows_s=SOURCE_WINDOWS).bank
         return jacobi_bank(fs).bank
 
     def _filter_set(self, fs: float) -> Any:
@@ -148,7 +158,7 @@ class EMPSStudy:
         if self.differentiator == "butterworth":
             filters = [ButterworthDifference(n, 4, 100.0).realize(fs) for n in range(3)]
         else:
-            filters = list(jacobi_bank(fs).bank.filters)
+            filters = list(self._jacobi(fs).filters)
         return FilterSet(filters[0], filters[1], filters[2], torque=identity)
 
     def _system(self, run: EMPSRun) -> Any:
