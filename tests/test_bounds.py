@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import mpmath as mp
@@ -141,7 +142,7 @@ def test_continuous_l1_matches_mpmath() -> None:
     with mp.workdps(20):
         roots = [0.0, *sorted(float(r) for r in _roots(d)), 1.0]
         l1 = mp.fsum(mp.quad(lambda t: abs(causal_kernel(n, kappa, mu, q, xi, t)), [a, b])
-                     for a, b in zip(roots[:-1], roots[1:], strict=True))
+                     for a, b in itertools.pairwise(roots))
     assert c.noise_l1 == pytest.approx(float(l1) / T ** n, rel=1e-8)
     assert c.delay == pytest.approx(T * xi) and c.exactness_degree == n + q + 1
 

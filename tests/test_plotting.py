@@ -11,7 +11,7 @@ import pytest
 from jacobidiff import ButterworthDifference, CentralJacobi, bode_plot, design
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
 
 @pytest.fixture(autouse=True)
@@ -24,7 +24,7 @@ def test_required_interface_overlay() -> None:
     dsg = design(order=1, cutoff=8.0, fs=100.0, kind="central", kappa=2.0, mu=2.0, q=2,
                  rule="exact")
     bw = ButterworthDifference(order=2, filter_order=6, cutoff=8.0, zero_phase=True).realize(100.0)
-    fig, axes = bode_plot([dsg.filter, bw])
+    _fig, axes = bode_plot([dsg.filter, bw])
     assert len(axes) == 2 and matplotlib.get_backend().lower() == "agg"
     labels = [ln.get_label() for ln in axes[0].lines]
     assert dsg.filter.name in labels and bw.name in labels
@@ -40,7 +40,7 @@ def test_required_interface_overlay() -> None:
 def test_units_modes_and_given_axes() -> None:
     filt = CentralJacobi(order=2, kappa=2.0, mu=2.0, q=2, N=28).fir(100.0, rule="exact")
     f = np.linspace(0.5, 50.0, 100)
-    fig, axes = bode_plot(filt, f, units="rad/s", magnitude="normalized", log_frequency=True)
+    _fig, axes = bode_plot(filt, f, units="rad/s", magnitude="normalized", log_frequency=True)
     x, y = axes[0].lines[0].get_data()
     np.testing.assert_allclose(x, 2 * math.pi * f)
     np.testing.assert_allclose(y, filt.frequency_response(f).normalized_amplitude)
