@@ -26,7 +26,9 @@ def aligned_convolve(x: NDArray, h: NDArray, lead: int, axis: int) -> NDArray:
     x = np.moveaxis(x, axis, -1)
     length, ntaps = x.shape[-1], h.shape[0]
     complex_data = np.iscomplexobj(x) or np.iscomplexobj(h)
-    if ntaps <= DIRECT_MAX_TAPS and x.ndim == 1:
+    if length == 0:
+        y = np.zeros(x.shape, dtype=np.result_type(x, h))
+    elif ntaps <= DIRECT_MAX_TAPS and x.ndim == 1:
         y = np.convolve(x, h, mode="full")[lead:lead + length]
     elif ntaps <= DIRECT_MAX_TAPS and not complex_data:
         y = ndimage.convolve1d(x, h, axis=-1, mode="constant", origin=lead - ntaps // 2)
