@@ -17,7 +17,7 @@ from scipy import fft as sfft
 
 from jacobidiff import _validation as check
 
-from .base import GRID_TOL, RULES, ModulatingFunction, Rule, window_intervals
+from .base import GRID_TOL, RULES, ModulatingFunction, Rule, quadrature_weights, window_intervals
 from .jmf import NormalizedJMF
 
 #: Up to this many taps the sliding integrals are computed by direct (BLAS) products of
@@ -254,11 +254,31 @@ class Bank:
         dtype = np.result_type(x2.dtype, np.complex128 if self.is_complex else np.float64)
         out = np.empty((iv.shape[0], len(self), width), dtype=dtype)
         lengths, inverse = np.unique(n, return_inverse=True)
-        for g, n_int in enumerate(lengths):  # one pass per distinct interval length
+        weights = self._weights_for_lengths(lengths, fs, derivative, rule)
+        for g, G in enumerate(weights):  # one gather per distinct interval length
             sel = np.flatnonzero(inverse == g)
-            G = self._weights(int(n_int) / fs, fs, derivative, rule)
             out[sel] = _gather_dot(x2, a[sel], G)
         return out
+
+    def _weights_for_lengths(self, lengths: NDArray[np.intp], fs: float, derivative: int,
+                             rule: str) -> list[NDArray[Any]]:
+        """Weights of every function rescaled to windows of ``lengths`` intervals.
+
+        One evaluation per function for all lengths together, using the homogeneity
+        ``g_T^(d)(t) = (T / T0)^(p - d) g_T0^(d)(t T0 / T)``: ``W[j, m] = c_m T g_j,T^(d)(m/fs)``.
+        """
+        counts = lengths + 1
+        u = np.concatenate([np.arange(c) / (c - 1) for c in counts])
+        c = np.concatenate([quadrature_weights(int(m), rule) for m in lengths])
+        window = np.repeat(lengths / fs, counts)
+        rows = []
+        for fn in self._functions:
+            vals = fn.derivative(derivative, fn.T * u)
+            scale = (window / fn.T) ** (fn._homogeneity - derivative)
+            rows.append(window * c * scale * vals)
+        W = np.stack(rows)
+        edges = np.concatenate([[0], np.cumsum(counts)])
+        return [W[:, edges[i]:edges[i + 1]] for i in range(lengths.size)]
 
 
 def _gather_dot(x2: NDArray[Any], starts: NDArray[np.intp], G: NDArray[Any]) -> NDArray[Any]:
