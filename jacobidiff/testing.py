@@ -19,6 +19,7 @@ of about ``eps * ntaps`` relative to ``sum |h_k| + |target|`` (see
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from typing import Any
 
@@ -104,7 +105,7 @@ def realized_filters(*, rules: Sequence[str] = ("exact",), fs: float = 1000.0,
                    and not (r == "midpoint" and central)]
         if not allowed:
             allowed = ["exact"]
-        return design.fir(fs, rule=draw(st.sampled_from(allowed)))  # type: ignore[arg-type]
+        return design.fir(fs, rule=draw(st.sampled_from(allowed)))
 
     return build()
 
@@ -185,7 +186,7 @@ def assert_stream_equals_batch(fir: FIRFilter, x: ArrayLike, cuts: Sequence[int]
     s = fir.stream(axis=axis)
     bounds = [0, *sorted(cuts), arr.shape[axis]]
     parts = [s.push(np.take(arr, range(a, b), axis=axis)) for a, b in
-             zip(bounds[:-1], bounds[1:], strict=True)]
+             itertools.pairwise(bounds)]
     streamed = np.concatenate([*parts, s.finish()], axis=axis)
     if streamed.shape != batch.shape or not np.array_equal(np.isnan(streamed), np.isnan(batch)):
         raise AssertionError("stream output differs from batch output in shape or NaN pattern")
