@@ -7,7 +7,7 @@
 * :func:`estimate_states` — filter position and torque, time-align differently delayed
   estimates, keep the span where every estimate exists;
 * :func:`decimate` — the parallel decimation of the source (§1.1.5): zero-phase
-  low-pass and down-sampling of every column (``scipy.signal.decimate``);
+  low-pass (the filter of ``scipy.signal.decimate``) and down-sampling of every column;
 * :func:`trim_edges` — drop a duration at both ends.
 """
 
@@ -257,31 +257,58 @@ def estimate_states(data: MeasuredData, filters: FilterSet, *, acceleration: boo
 
 
 def decimate(x: ArrayLike, factor: int, axis: int = 0) -> Array:
-    """Zero-phase low-pass (Chebyshev I, order 8, cut at ``0.8 fs / (2 factor)``) and keep
-    every ``factor``-th sample: :func:`scipy.signal.decimate` with ``zero_phase=True``.
+    """Parallel decimation: zero-phase anti-aliasing low-pass, then every ``factor``-th sample.
 
-    ``factor = 1`` returns ``x`` unchanged. Output sample ``m`` is input sample
-    ``m * factor``.
+    The filter is the one of :func:`scipy.signal.decimate` (Chebyshev I, order 8,
+    0.05 dB ripple, cut at ``0.8 fs / (2 factor)``), run forward-backward in
+    second-order sections with a long odd-extension padding (``30 factor`` samples) so
+    that the start-up transients stay short; factors above 13 are applied in stages
+    (e.g. 100 = 10 x 10). ``factor = 1`` returns ``x`` unchanged. Output sample ``m`` is
+    input sample ``m * factor``. The same linear filter is applied to every column, so a
+    relation linear in the columns (``Y = W X``) is preserved away from the ends.
     """
-    from scipy import signal
-
     k = check.integer("factor", factor, low=1)
     a = np.asarray(x, dtype=float)
-    if k == 1:
-        return a
-    return np.asarray(signal.decimate(a, k, ftype="iir", axis=axis, zero_phase=True))
+    for stage in _stages(k):
+        a = np.take(lowpass(a, stage, axis=axis), np.arange(0, a.shape[axis], stage), axis=axis)
+    return a
+
+
+def _stages(k: int) -> list[int]:
+    """Split a decimation factor into factors ``<= 13`` (prime factors, greedily merged)."""
+    primes, n, p = [], k, 2
+    while n > 1:
+        while n % p == 0:
+            primes.append(p)
+            n //= p
+        p += 1
+    if any(f > 13 for f in primes):
+        raise ValueError(f"decimation factor {k} has a prime factor > 13; choose another")
+    stages: list[int] = []
+    for f in sorted(primes, reverse=True):
+        for i, s in enumerate(stages):
+            if s * f <= 13:
+                stages[i] = s * f
+                break
+        else:
+            stages.append(f)
+    return stages
 
 
 def lowpass(x: ArrayLike, factor: int, axis: int = 0) -> Array:
-    """The zero-phase anti-aliasing filter of :func:`decimate`, without down-sampling."""
+    """The zero-phase anti-aliasing filter of :func:`decimate` (``factor <= 13``), no
+    down-sampling."""
     from scipy import signal
 
     k = check.integer("factor", factor, low=1)
     a = np.asarray(x, dtype=float)
     if k == 1:
         return a
+    if k > 13:
+        raise ValueError(f"lowpass factor must be <= 13, got {k}")
     sos = signal.cheby1(8, 0.05, 0.8 / k, output="sos")
-    return np.asarray(signal.sosfiltfilt(sos, a, axis=axis))
+    padlen = min(a.shape[axis] - 1, 30 * k)
+    return np.asarray(signal.sosfiltfilt(sos, a, axis=axis, padlen=padlen))
 
 
 def trim_edges(n: int, fs: float, trim: float) -> slice:
