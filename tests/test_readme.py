@@ -32,3 +32,17 @@ def test_demo_runs() -> None:
     out = subprocess.run([sys.executable, "-m", "jacobidiff", "demo"], capture_output=True,
                          text=True, check=True, cwd=ROOT)
     assert "delay" in out.stdout
+
+
+def test_ci_environment_selects_the_ci_hypothesis_profile() -> None:
+    code = ("import sys; sys.path.insert(0, 'tests'); import conftest; "
+            "from hypothesis import settings; s = settings(); "
+            "print(s.max_examples, s.derandomize, s.deadline)")
+    env = {"CI": "true", "PATH": "/usr/bin:/bin"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=ROOT, env=env)
+    assert out.stdout.split() == ["200", "True", "None"]
+    env["CI"] = "false"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=ROOT, env=env)
+    assert out.stdout.split() == ["50", "False", "None"]
