@@ -59,6 +59,26 @@ def build_table() -> str:
             f"{fit.estimates[i]:.4f} ({fit.relative_std_percent[i]:.3f} %)" for i in range(5))
             + f" | {fit.cond:.4f} | {fit.relative_residual_percent:.4f} | "
               f"{pred.relative_residual_percent:.4f} |")
+    flex = []
+    from robid.pipelines.emps_flexible import (
+        butterworth_filters,
+        identify_motor_only,
+        jacobi_filters,
+        tuned_jacobi_filters,
+    )
+
+    for name, run in (("DATA_EMPS", run1), ("DATA_EMPS_PULSES", run2)):
+        for label, filt in (("Butterworth 6 @ 100 Hz", butterworth_filters(run.fs)),
+                            ("central Jacobi, tuned", tuned_jacobi_filters(run.fs)),
+                            ("central Jacobi, source's windows", jacobi_filters(run.fs))):
+            mo = identify_motor_only(run, filt)
+            o, rs, p = mo.result.estimates, mo.result.relative_std, mo.physical
+            flex.append(f"| {name} | {label} | " + " | ".join(
+                f"{o[i]:.4g} ({rs[i]:.2g} %)" for i in range(7))
+                + f" | {mo.result.relative_residual_percent:.3f} | {p.ZZ1:.2f} | {p.ZZ2:.2f} "
+                  f"| {p.K12:.3g} |")
+    flex_head = ("| run | differentiator | o1 s² | o2 kg s² | o3 N s³/m | o4 kg | o5 N s/m "
+                 "| o6 N | o7 N | residual % | ZZ1 kg | ZZ2 kg | K12 N/m |")
     asym_head = ("| model | M kg | Fv_pos N s/m | Fv_neg N s/m | Fc_pos N | Fc_neg N | cond(W) "
                  "| residual % | cross test % |")
     return ("Estimates with their relative standard deviation in parentheses. Estimation run "
@@ -69,7 +89,10 @@ def build_table() -> str:
             "model, modulated power for MF + power) and are comparable only within a model.\n\n"
             + "\n".join(lines) + "\n\nAsymmetric friction (Butterworth differentiator; the "
             "offset is absorbed by `Fc_pos`, `Fc_neg`):\n\n" + asym_head + "\n|" + "---|" * 9
-            + "\n" + "\n".join(asym) + "\n")
+            + "\n" + "\n".join(asym) + "\n\nFlexible model with the motor position and "
+            "force only (3.33), `o1..o7` with relative standard deviations, and the physical "
+            "parameters recovered by (3.34)-(3.36):\n\n" + flex_head + "\n|" + "---|" * 13
+            + "\n" + "\n".join(flex) + "\n")
 
 
 def main(argv: list[str] | None = None) -> int:
