@@ -228,7 +228,8 @@ class ModulatingFunction(abc.ABC):
         -------
         jacobidiff.FIRFilter
             ``N + 1`` taps (complex for FMF), ``order = k``, ``delay = T - centroid``
-            seconds.
+            seconds. Its ``exactness_degree`` is computed by ``FIRFilter`` from the taps
+            (discrete moment conditions); it is meaningful for ``normalized=True``.
 
         Examples
         --------

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -13,7 +15,7 @@ from modfunc import FMF, HMF, JMF, SMF, Bank, ModulatingFunction, NormalizedJMF
 from modfunc import bank as bank_module
 
 
-def reference(fns: list[ModulatingFunction], x: NDArray[np.float64], fs: float, d: int,
+def reference(fns: list[ModulatingFunction], x: NDArray[Any], fs: float, d: int,
               spans: list[tuple[int, int]], rule: str = "trapezoidal") -> NDArray[np.complex128]:
     """Slow loop: scipy's trapezoid / Simpson of g^(d)(t - t_a) x(t) on each window.
 
@@ -164,7 +166,8 @@ def test_order_reduction_through_the_bank() -> None:
 def test_normalized_jmf_bank_layout() -> None:
     bank = Bank.normalized_jmf(0.1)
     assert len(bank) == 33 and bank.T == 0.1 and bank.order == 10
-    assert [(g.l, g.k) for g in bank][:4] == [(10, 0), (10, 1), (10, 2), (11, 0)]
+    assert all(isinstance(g, NormalizedJMF) for g in bank)
+    assert [(g.l, g.k) for g in bank][:4] == [(10, 0), (10, 1), (10, 2), (11, 0)]  # type: ignore[attr-defined]
     assert bank.n_windows(5000, 100.0, step=10) == 499  # starts 0, 10, .., 4980 (+10 samples)
 
 

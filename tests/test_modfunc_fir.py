@@ -226,3 +226,20 @@ def test_fir_argument_errors() -> None:
         HMF(2, 10, 0.1).fir(1, FS, normalized=True)
     with pytest.raises(TypeError, match="normalized must be a bool"):
         g.fir(1, FS, normalized=1)  # type: ignore[arg-type]
+
+
+def test_bode_plot_accepts_modulating_filters() -> None:
+    import matplotlib.pyplot as plt
+
+    from jacobidiff import bode_plot
+
+    filters = [g.fir(2, FS) for g in (SMF(10, 0.1), JMF(10, 10, 0.1), HMF(2, 10, 0.1))]
+    fig, axes = bode_plot(filters, np.linspace(0.5, 500, 300), log_frequency=True)
+    assert len(axes[0].get_lines()) >= 3
+    plt.close(fig)
+    fmf = FMF(2, 10, 0.0, 0.1).fir(2, FS)  # complex taps: two-sided response
+    # (ideal=False: jacobidiff's ideal (j w)^n curve takes log10 of w < 0)
+    fig, axes = bode_plot(fmf, np.linspace(-500, 500, 301), phase=False, ideal=False)
+    (line,) = axes[0].get_lines()
+    assert line.get_xdata().min() < 0
+    plt.close(fig)

@@ -210,13 +210,13 @@ def test_fmf_is_complex_and_others_real() -> None:
 @pytest.mark.parametrize(("make", "exc", "words"), [
     (lambda: SMF(-1, 0.1), ValueError, "l must be in"),
     (lambda: SMF(2, 0.0), ValueError, "T must be in"),
-    (lambda: SMF("2", 0.1), TypeError, "l must be a real"),
+    (lambda: SMF("2", 0.1), TypeError, "l must be a real"),  # type: ignore[arg-type]
     (lambda: JMF(1, -0.5, 0.1), ValueError, "l2 must be in"),
     (lambda: JMF(1, 1, float("nan")), ValueError, "T must be finite"),
-    (lambda: NormalizedJMF(2.5, 0, 0.1), TypeError, "l must be an integer"),
+    (lambda: NormalizedJMF(2.5, 0, 0.1), TypeError, "l must be an integer"),  # type: ignore[arg-type]
     (lambda: NormalizedJMF(2, -1, 0.1), ValueError, "k must be an integer in"),
     (lambda: FMF(-1, 1, 0, 0.1), ValueError, "K must be an integer in"),
-    (lambda: HMF(2, 1.5, 0.1), TypeError, "l must be an integer"),
+    (lambda: HMF(2, 1.5, 0.1), TypeError, "l must be an integer"),  # type: ignore[arg-type]
 ])
 def test_invalid_parameters_are_rejected(make: Callable[[], object], exc: type[Exception],
                                          words: str) -> None:
@@ -231,6 +231,6 @@ def test_invalid_evaluation_arguments() -> None:
     with pytest.raises(ValueError, match="k must be an integer in"):
         g.derivative(-1, 0.05)
     with pytest.raises(TypeError, match="k must be an integer"):
-        g.derivative(1.5, 0.05)
+        g.derivative(1.5, 0.05)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="t must be finite"):
         g.derivative(0, [np.nan])

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import mpmath as mp
 import numpy as np
@@ -18,7 +19,7 @@ from numpy.typing import NDArray
 
 from modfunc import FMF, HMF, JMF, SMF, ModulatingFunction, NormalizedJMF
 
-Signal = Callable[[NDArray[np.float64], int], NDArray[np.float64]]
+Signal = Callable[[NDArray[np.float64], int], NDArray[Any]]
 
 
 def sinusoid(t: NDArray[np.float64], k: int) -> NDArray[np.float64]:
@@ -30,7 +31,7 @@ def sinusoid(t: NDArray[np.float64], k: int) -> NDArray[np.float64]:
 COEF = np.array([0.7, -1.3, 2.1, 0.4, -0.9, 0.25, 0.6])  # degree 6
 
 
-def polynomial(t: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+def polynomial(t: NDArray[np.float64], k: int) -> NDArray[Any]:
     return np.polynomial.polynomial.polyval(t, np.polynomial.polynomial.polyder(COEF, k)) \
         if k <= 6 else np.zeros_like(t)
 
@@ -51,7 +52,7 @@ def tanh_sinh(T: float, step: float = 1 / 64) -> tuple[NDArray[np.float64], NDAr
     return t[keep], w[keep]
 
 
-def quad(f: Callable[[NDArray[np.float64]], NDArray[np.complex128]],
+def quad(f: Callable[[NDArray[np.float64]], NDArray[Any]],
          T: float) -> tuple[complex, float]:
     """(integral, integral of |f|) on [0, T] of a vectorized integrand."""
     t, w = tanh_sinh(T)
@@ -74,8 +75,14 @@ CASES = [SMF(10, 0.1), SMF(3.5, 1.0), JMF(10, 10, 0.1), JMF(4, 6.5, 2.0),
 @pytest.mark.parametrize("x", [sinusoid, polynomial], ids=["sinusoid", "polynomial"])
 def test_continuous_order_reduction(g: ModulatingFunction, x: Signal) -> None:
     for k in range(min(g.order, 4) + 1):
-        lhs, size_l = quad(lambda t, k=k: g(t) * x(t, k), g.T)
-        rhs, size_r = quad(lambda t, k=k: g.derivative(k, t) * x(t, 0), g.T)
+        def moved(t: NDArray[np.float64], k: int = k) -> NDArray[Any]:
+            return g(t) * x(t, k)
+
+        def reduced(t: NDArray[np.float64], k: int = k) -> NDArray[Any]:
+            return g.derivative(k, t) * x(t, 0)
+
+        lhs, size_l = quad(moved, g.T)
+        rhs, size_r = quad(reduced, g.T)
         # relative to the larger integrand: the rounding floor of either integral
         assert abs(lhs - (-1) ** k * rhs) <= 1e-10 * max(size_l, size_r), k
 
@@ -102,12 +109,12 @@ def predicted_rate(g: ModulatingFunction, k: int, rule: str = "trapezoidal") -> 
     ``h^2`` term.
     """
     if isinstance(g, SMF):
-        ends = [g.l]
+        ends = [float(g.l)]
     elif isinstance(g, JMF):
         ends = [g.l1, g.l2]
     else:
         ends = [float(g.order)]
-    rates = []
+    rates: list[float] = []
     for lend in ends:
         e = lend - k
         r = math.ceil(e)
