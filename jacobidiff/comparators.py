@@ -366,17 +366,13 @@ class SavitzkyGolay:
         """
         from scipy import signal
 
-        from .discretization import weighted_fit_taps
+        from .discretization import WeightedFit
 
         fs = check.real("fs", fs, low=0.0, low_open=True)
         wl, po, n = self.window_length, self.polyorder, self.order
         pos = wl // 2 if self.pos is None else self.pos
         taps = signal.savgol_coeffs(wl, po, deriv=n, delta=1.0 / fs, pos=pos, use="conv")
-        ones = np.ones(wl)
-
-        def edge_kernel(lags: NDArray[Any]) -> NDArray[np.float64]:
-            return weighted_fit_taps(ones, n, po, lags, fs)
-
+        edge_fit = WeightedFit(np.ones(wl), n, po, fs)
         label = f"Savitzky-Golay {wl} samples deg {po}"
-        return FIRFilter(taps, fs, n, 0.0, lead=wl - 1 - pos, edge_kernel=edge_kernel,
+        return FIRFilter(taps, fs, n, 0.0, lead=wl - 1 - pos, edge_fit=edge_fit,
                          label=label)

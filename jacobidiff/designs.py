@@ -20,11 +20,11 @@ from . import _validation as check
 from .discretization import (
     RULES,
     KernelSpec,
+    WeightedFit,
     fit_weights,
     newton_cotes_weights,
     product_integration_taps,
     tap_positions,
-    weighted_fit_taps,
 )
 from .filters import FIRFilter
 from .moments import exactness_degree
@@ -157,16 +157,10 @@ class _JacobiBase:
         mu, kappa, order = self.mu, self.kappa, self.order
         lag = xi * n_int - (0.5 if rule == "midpoint" else 0.0)
 
-        @functools.cache
-        def weights() -> NDArray[np.float64]:
-            return fit_weights(positions, 0.5 / n_int, mu, kappa)
-
-        def edge_kernel(lags: NDArray[np.float64]) -> NDArray[np.float64]:
-            return weighted_fit_taps(weights(), order, degree, lags, fs)
-
+        fit = WeightedFit(fit_weights(positions, 0.5 / n_int, mu, kappa), order, degree, fs)
         realized: int | None
         if rule == "exact":
-            taps = edge_kernel(np.array([lag]))[0]
+            taps = fit.taps(np.array([lag]))[0]
             realized = degree
         else:
             if rule == "product":
@@ -175,7 +169,7 @@ class _JacobiBase:
                 taps = scale * newton_cotes_weights(n_int, rule) * self.kernel(positions)
             realized = exactness_degree(taps, fs, order, lag, max_degree=degree + 1)
         return FIRFilter(taps, fs, order, (lag - lead) / fs, lead=lead, exactness_degree=realized,
-                         edge_kernel=edge_kernel, label=label)
+                         edge_fit=fit, label=label)
 
 
 @dataclass(frozen=True)

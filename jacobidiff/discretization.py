@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -85,35 +86,87 @@ def _log_end_mean(a: float, b: float, hw: float) -> float:
     return float(a * np.log(hw) + special.logsumexp(terms))
 
 
+class WeightedFit:
+    """Weighted least-squares polynomial fit on a window: its taps and estimates at any instant.
+
+    The fit of degree ``degree`` to ``ntaps = weights.size`` samples with sample weights
+    ``weights`` (``weights[0]`` on the newest sample) defines, for any ``lag`` (samples
+    before the newest sample), the estimate of the ``order``-th derivative at that
+    instant. Its taps satisfy the discrete moment conditions up to ``degree`` exactly;
+    among all taps that do, they are the closest to any kernel of the form
+    ``weights * polynomial`` in the ``1/weights``-weighted norm. Computed through a QR
+    factorization of the weighted Legendre design (never a raw Vandermonde solve), with one
+    step of iterative refinement: strongly varying weights (large exponents on a short
+    window) make the weighted basis ill-conditioned.
+
+    Parameters
+    ----------
+    weights : ndarray
+        Positive sample weights, newest sample first.
+    order : int
+        Derivative order.
+    degree : int
+        Degree of the fitted polynomial (the exactness degree), ``<= weights.size - 1``.
+    fs : float
+        Sampling rate in Hz.
+    """
+
+    def __init__(self, weights: NDArray[np.float64], order: int, degree: int,
+                 fs: float) -> None:
+        self.order, self.degree, self.fs = order, degree, fs
+        self.ntaps = weights.size
+        self._sw = np.sqrt(weights)
+
+    @cached_property
+    def _design(self) -> NDArray[np.float64]:
+        return legendre_design(self.ntaps, self.degree)
+
+    @cached_property
+    def _qr(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        # computed on first use: filters realized with other rules only need it for edges
+        q, r = linalg.qr(self._design * self._sw[:, None], mode="economic", check_finite=False)
+        return q, r
+
+    def _targets(self, lags: ArrayLike) -> NDArray[np.float64]:
+        return legendre_targets(self.order, self.degree, lags, self.ntaps, self.fs)
+
+    def taps(self, lags: ArrayLike) -> NDArray[np.float64]:
+        """Taps (shape ``(len(lags), ntaps)``) estimating the derivative at each lag."""
+        rhs = self._targets(lags).T  # (degree+1, nlags)
+        q, r = self._qr
+        qw = q * self._sw[:, None]
+
+        def solve(target: NDArray[np.float64]) -> NDArray[np.float64]:
+            return np.asarray(qw @ linalg.solve_triangular(r, target, trans="T",
+                                                           check_finite=False))
+
+        taps = solve(rhs)
+        taps += solve(rhs - self._design.T @ taps)  # iterative refinement of the moments
+        return np.asarray(taps.T)
+
+    def estimate(self, windows: NDArray[np.float64], lags: ArrayLike) -> NDArray[np.float64]:
+        """Fit each window (last axis: ``ntaps`` samples, newest first); estimates at ``lags``.
+
+        Costs ``O(ntaps * degree)`` per window whatever the number of lags, so boundary
+        estimates of long filters never form a ``lags x ntaps`` tap matrix.
+        """
+        q, r = self._qr
+
+        def fit(values: NDArray[np.float64]) -> NDArray[np.float64]:
+            proj = (values * self._sw) @ q
+            flat = proj.reshape(-1, proj.shape[-1]).T
+            return np.asarray(linalg.solve_triangular(r, flat, check_finite=False).T
+                              .reshape(proj.shape))
+
+        coef = fit(windows)
+        coef += fit(windows - coef @ self._design.T)  # iterative refinement of the fit
+        return np.asarray(coef @ self._targets(lags).T)
+
+
 def weighted_fit_taps(weights: NDArray[np.float64], order: int, degree: int,
                       lags: ArrayLike, fs: float) -> NDArray[np.float64]:
-    """Taps of the weighted least-squares polynomial differentiator.
-
-    For each ``lag`` (samples before the newest sample), the taps of the ``order``-th
-    derivative at that instant of the degree-``degree`` polynomial fitted to the window
-    with sample weights ``weights`` (``weights[0]`` on the newest sample). They satisfy
-    the discrete moment conditions up to ``degree`` exactly; among all taps that do, they
-    are the closest to any kernel of the form ``weights * polynomial`` in the
-    ``1/weights``-weighted norm. Computed through a QR factorization of the weighted
-    Legendre design (never a raw Vandermonde solve). Returns shape ``(len(lags), ntaps)``.
-    """
-    ntaps = weights.size
-    sw = np.sqrt(weights)
-    design = legendre_design(ntaps, degree)
-    qmat, rmat = linalg.qr(design * sw[:, None], mode="economic", check_finite=False)
-    rhs = legendre_targets(order, degree, lags, ntaps, fs).T  # (degree+1, nlags)
-    qw = qmat * sw[:, None]
-
-    def solve(target: NDArray[np.float64]) -> NDArray[np.float64]:
-        return np.asarray(qw @ linalg.solve_triangular(rmat, target, trans="T",
-                                                       check_finite=False))
-
-    taps = solve(rhs)
-    # one step of iterative refinement: strongly varying weights (large kappa, mu on a
-    # short window) make the weighted basis ill-conditioned; the moment residual is
-    # measured on the unweighted basis and corrected once
-    taps += solve(rhs - design.T @ taps)
-    return np.asarray(taps.T)
+    """Taps of :class:`WeightedFit` at each lag, shape ``(len(lags), ntaps)``."""
+    return WeightedFit(weights, order, degree, fs).taps(lags)
 
 
 def newton_cotes_weights(n_intervals: int, rule: str) -> NDArray[np.float64]:

@@ -10,9 +10,8 @@ differentiators) also uses ``lead`` future samples, ``i + 1 .. i + lead``.
 from __future__ import annotations
 
 import abc
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal, NamedTuple
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,9 +29,17 @@ if TYPE_CHECKING:
 Edges = Literal["nan", "shrink", "trim"]
 EDGE_MODES: tuple[str, ...] = ("nan", "shrink", "trim")
 
-#: ``edge_kernel(lags)`` returns taps (one row per lag, in samples before the newest sample
-#: of a full window) that estimate the same derivative with the same exactness degree.
-EdgeKernel = Callable[[NDArray[Any]], NDArray[np.float64]]
+class EdgeFit(Protocol):
+    """Boundary estimator for ``edges="shrink"``, e.g. a ``WeightedFit``.
+
+    ``estimate(windows, lags)`` takes full windows (last axis: ``ntaps`` samples, newest
+    first) and returns, for each lag (samples before the newest sample), the estimate of the
+    same derivative with the same exactness degree, shape ``windows.shape[:-1] + (nlags,)``.
+    """
+
+    def estimate(self, windows: NDArray[np.float64], lags: ArrayLike) -> NDArray[np.float64]:
+        """Estimates at ``lags`` from each full window."""
+        ...
 
 
 class TrimmedEstimate(NamedTuple):
@@ -140,8 +147,8 @@ class FIRFilter(Filter):
     exactness_degree : int, optional
         Largest polynomial degree reproduced exactly. Computed from the taps (moment
         conditions at ``tol=1e-9``) when not given.
-    edge_kernel : callable, optional
-        Provides boundary kernels for ``edges="shrink"``; designs of this package set it.
+    edge_fit : EdgeFit, optional
+        Boundary estimator for ``edges="shrink"``; designs of this package set it.
     label : str, optional
         Name used in plots and tables.
     """
@@ -152,11 +159,11 @@ class FIRFilter(Filter):
     delay_s: float
     lead: int = 0
     degree: int | None = None
-    edge_kernel: EdgeKernel | None = None
+    edge_fit: EdgeFit | None = None
     label: str | None = None
 
     def __init__(self, taps: ArrayLike, fs: float, order: int, delay: float, *, lead: int = 0,
-                 exactness_degree: int | None = None, edge_kernel: EdgeKernel | None = None,
+                 exactness_degree: int | None = None, edge_fit: EdgeFit | None = None,
                  label: str | None = None) -> None:
         h = np.array(taps)
         if h.ndim != 1 or h.size == 0:
@@ -180,7 +187,7 @@ class FIRFilter(Filter):
         object.__setattr__(self, "delay_s", delay_v)
         object.__setattr__(self, "lead", lead_v)
         object.__setattr__(self, "degree", exactness_degree)
-        object.__setattr__(self, "edge_kernel", edge_kernel)
+        object.__setattr__(self, "edge_fit", edge_fit)
         object.__setattr__(self, "label", label)
 
     # --- protocol -------------------------------------------------------------------
@@ -264,7 +271,7 @@ class FIRFilter(Filter):
         return out
 
     def _fill_edges(self, x: NDArray, out: NDArray, axis: int, length: int) -> None:
-        if self.edge_kernel is None:
+        if self.edge_fit is None:
             raise ValueError(f"edges='shrink' needs boundary kernels; {self.name} has none "
                              "(use a filter realized by a jacobidiff design, or edges='nan')")
         k = self.ntaps - 1
@@ -272,19 +279,18 @@ class FIRFilter(Filter):
             raise ValueError(f"edges='shrink' needs at least {self.ntaps} samples along axis "
                              f"{axis}, got {length}")
         first, last = k - self.lead, length - 1 - self.lead  # outputs with a full window
-        lag0 = self.lag_samples
+        delay_samples = self.lag_samples - self.lead
         xm = np.moveaxis(x, axis, -1)
         om = np.moveaxis(out, axis, -1)
         head = np.arange(0, min(first, length))
         if head.size:
-            # window = samples 0..k, newest at k; output i estimates position i - lag0
-            kern = self.edge_kernel(k - head + lag0 - self.lead)
-            om[..., head] = xm[..., k::-1] @ kern.T
+            # first full window: samples 0..k, newest at k; output i estimates i - delay
+            om[..., head] = self.edge_fit.estimate(xm[..., k::-1], k - head + delay_samples)
         tail = np.arange(max(last + 1, head.size), length)
         if tail.size:
             newest = length - 1
-            kern = self.edge_kernel(newest - tail + lag0 - self.lead)
-            om[..., tail] = xm[..., newest - k:][..., ::-1] @ kern.T
+            window = xm[..., newest - k:][..., ::-1]
+            om[..., tail] = self.edge_fit.estimate(window, newest - tail + delay_samples)
 
     def stream(self, axis: int = -1) -> FIRStream:
         """Return a :class:`FIRStream` that filters chunk by chunk like ``apply(x)``."""
