@@ -13,7 +13,7 @@ from collections.abc import Callable
 import mpmath as mp
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modfunc import FMF, HMF, JMF, SMF, ModulatingFunction, NormalizedJMF
@@ -71,6 +71,18 @@ def test_derivatives_match_mpmath_differentiation(g: ModulatingFunction, k: int,
     ref = complex(mp.diff(definition(g), mp.mpf(t), k))
     # 1e-9 relative; near a zero of g^(k) the rounding of t itself (and of the closed
     # form's terms) is judged against the function's size on the window.
+    assert abs(ours - ref) <= 1e-9 * abs(ref) + 1e-12 * scale(g, k) + 1e-40
+
+
+@pytest.mark.slow
+@settings(max_examples=1000)
+@given(g=functions, k=st.integers(0, 12), u=st.floats(0.02, 0.98))
+def test_high_order_derivatives_match_mpmath(g: ModulatingFunction, k: int, u: float) -> None:
+    """Long study: derivative orders up to 12 (the closed forms' coefficients grow fast)."""
+    t = u * g.T
+    with mp.workdps(50):
+        ref = complex(mp.diff(definition(g), mp.mpf(t), k))
+    ours = complex(g.derivative(k, t))
     assert abs(ours - ref) <= 1e-9 * abs(ref) + 1e-12 * scale(g, k) + 1e-40
 
 
