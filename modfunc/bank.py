@@ -205,6 +205,9 @@ class Bank:
             step = check.integer("step", step, low=1)
             out = self._sliding(x2, fs, derivative, step, rule)
         else:
+            if step != 1:
+                raise ValueError(f"step={step!r} applies to sliding windows only; with "
+                                 "intervals=... give the intervals themselves")
             out = self._intervals(x2, fs, derivative, intervals, rule)
         return out.reshape(out.shape[:2] + rest)
 

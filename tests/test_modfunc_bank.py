@@ -194,6 +194,8 @@ def test_bank_errors() -> None:
         bank.integrals(SIGNALS, FS, intervals=[0.0, 0.1])
     with pytest.raises(ValueError, match="even number"):
         bank.integrals(SIGNALS, FS, intervals=[[0.0, 0.015]], rule="simpson")
+    with pytest.raises(ValueError, match="applies to sliding windows only"):
+        bank.integrals(SIGNALS, FS, step=2, intervals=[[0.0, 0.1]])
     with pytest.raises(ValueError, match="step must be an integer in"):
         bank.integrals(SIGNALS, FS, step=0)
     with pytest.raises(ValueError, match="x must be finite"):
