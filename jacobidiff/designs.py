@@ -8,7 +8,6 @@ differentiator, ``kappa`` weights the future end and ``mu`` the past end.
 from __future__ import annotations
 
 import functools
-import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Literal
@@ -311,7 +310,3 @@ class CentralJacobi(_JacobiBase):
     def delay(self) -> float:
         """Always ``0.0`` s: the estimate refers to the centre of the window."""
         return 0.0
-
-
-def _is_close_int(x: float) -> bool:
-    return math.isclose(x, round(x), rel_tol=0, abs_tol=1e-9)
