@@ -6,6 +6,8 @@ from functools import lru_cache
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import simpson
 
 from jacobidiff import CausalJacobi, CentralJacobi
@@ -190,3 +192,33 @@ def test_decimation_helpers():
     cd = central_difference(FS)
     t = np.arange(50) / FS
     np.testing.assert_allclose(cd.apply(t**2, axis=0)[1:-1], 2 * t[1:-1], atol=1e-12)
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.floats(0.2, 5.0), st.sampled_from(["idim", "power", "energy", "mf-power"]))
+def test_estimates_are_linear_in_the_measured_torque(scale, model):
+    """Y is linear in tau and W does not depend on it: scaling tau scales X_hat."""
+    data = _data()
+    robot = robots.TwoR()
+    fset = FilterSet(*(CentralJacobi(n, 2, 2, 2, T=T).fir(FS, "exact")
+                       for n, T in ((0, 0.16), (1, 0.24), (2, 0.28))))
+    scaled = SimulationData(t=data.t, q=data.q, tau=scale * data.tau, qd=data.qd,
+                            qdd=data.qdd, q_ref=data.q_ref, fs=FS)
+    bank = Bank.normalized_jmf(1.0, l=(10, 12))
+    a = identify(data, robot, model, filters=fset, bank=bank, intervals=0.5, trim=1.0)
+    b = identify(scaled, robot, model, filters=fset, bank=bank, intervals=0.5, trim=1.0)
+    np.testing.assert_allclose(b.estimates, scale * a.estimates, rtol=1e-8)
+    assert b.relative_residual == pytest.approx(a.relative_residual, rel=1e-6)
+    assert a.n_equations == b.n_equations and a.cond == pytest.approx(b.cond)
+
+
+def test_identification_result_rendering():
+    data = _data()
+    robot = robots.TwoR()
+    res = identify(data, robot, "energy", filters=_exact_filters(data), trim=2.0)
+    d = res.to_dict()
+    assert d["model"] == "energy" and d["names"] == list(robot.parameter_names)
+    txt = res.table(true_values=robot.reference_parameters)
+    assert "ZZ1R" in txt and "error %" in txt
+    assert res.names == list(robot.parameter_names)
+    np.testing.assert_allclose(res.std, res.lsq.std)
