@@ -79,7 +79,7 @@ def test_edge_margin_matters_for_forward_backward_filters(synthetic: EMPSRun) ->
 
 def test_filter_validation(synthetic: EMPSRun) -> None:
     f = tuned_jacobi_filters(synthetic.fs)
-    with pytest.raises(ValueError, match="orders 1..4"):
+    with pytest.raises(ValueError, match=r"orders 1\.\.4"):
         MotorOnlyFilters(position=f.position[:3], force_dd=f.force_dd, label="x")
     with pytest.raises(ValueError, match="zero-delay filter of order 1"):
         MotorOnlyFilters(position=(f.position[1], *f.position[1:]), force_dd=f.force_dd,
