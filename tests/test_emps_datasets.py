@@ -245,3 +245,32 @@ def test_measurement_validation() -> None:
     q[3] = np.inf
     with pytest.raises(ValueError, match="q must be finite; found inf at sample 3, joint 0"):
         Measurement(t=t, q=q, tau=np.zeros(10), q_units=("m",), tau_units=("N",))
+
+
+@given(n=st.integers(2, 60), seed=st.integers(0, 2**31 - 1), pulses=st.booleans(),
+       fmt=st.sampled_from([".mat", ".npz", ".csv"]))
+def test_round_trip_property(tmp_path_factory: pytest.TempPathFactory, n: int, seed: int,
+                             pulses: bool, fmt: str) -> None:
+    """Any valid run written in any format reads back bit for bit."""
+    rng = np.random.default_rng(seed)
+    run = EMPSRun(t=np.arange(n) * 1e-3 + rng.uniform(-1, 1), qm=rng.normal(size=n),
+                  qg=rng.normal(size=n), vir=rng.normal(size=n) * 1e3,
+                  gtau=float(rng.uniform(1, 50)), kp=float(rng.uniform(1, 500)),
+                  kv=float(rng.uniform(1, 500)),
+                  pulses=rng.integers(0, 2, n) * 5.0 if pulses else None)
+    path = tmp_path_factory.mktemp("rt") / f"run{fmt}"
+    if fmt == ".mat":
+        data = {"t": run.t[:, None], "qm": run.qm[:, None], "qg": run.qg[:, None],
+                "vir": run.vir[:, None], "gtau": run.gtau, "kp": run.kp, "kv": run.kv}
+        if run.pulses is not None:
+            data["pulses_N"] = run.pulses[:, None]
+        scipy.io.savemat(path, data)
+    elif fmt == ".npz":
+        run.to_npz(path)
+    else:
+        run.to_csv(path)
+    back = load_emps(path)
+    for name in ("t", "qm", "qg", "vir"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(run, name))
+    assert (back.pulses is None) == (run.pulses is None)
+    assert (back.gtau, back.kp, back.kv) == (run.gtau, run.kp, run.kv)
