@@ -83,19 +83,22 @@ def _md_pendulum(res: dict[str, Any]) -> str:
 def _md_noisy(res: dict[str, Any]) -> str:
     out = [f"{res['n_seeds']} noise realizations, 30 dB amplitude SNR on q and τ; bias = "
            "mean error %, spread = standard deviation of the error % over the seeds; "
-           "score = rms of the errors % over parameters and seeds."]
+           "score = rms of the errors % over parameters and seeds; rel. std = mean of the "
+           "relative standard deviations % the solver reports (the source's criterion)."]
     for label, table in res["differentiators"].items():
         out += ["", f"**{label}**", "",
-                "| model | " + " | ".join(PARAMS_2R) + " | score |",
-                "|" + "---|" * (len(PARAMS_2R) + 2)]
+                "| model | " + " | ".join(PARAMS_2R) + " | score | rel. std |",
+                "|" + "---|" * (len(PARAMS_2R) + 3)]
         for m, v in table.items():
             cells = [f"{b:.2f} ± {s:.2f}" for b, s in
                      zip(v["bias_percent"], v["spread_percent"], strict=True)]
-            out.append(f"| {m} | " + " | ".join(cells) + f" | {v['score']:.2f} |")
+            out.append(f"| {m} | " + " | ".join(cells) + f" | {v['score']:.2f} | "
+                       f"{v['mean_relative_std_percent']:.3g} |")
         rk = res["ranking"][label]
-        out.append(f"\nRanking (best first): {' > '.join(rk['order'])} — source: "
-                   f"{' > '.join(res['source_ranking'])}; confirmed: "
-                   f"**{'yes' if rk['confirms_source'] else 'no'}**.")
+        out.append(f"\nRanking by true error (best first): {' > '.join(rk['order'])} — "
+                   f"source: {' > '.join(res['source_ranking'])}; confirmed: "
+                   f"**{'yes' if rk['confirms_source'] else 'no'}**. Ranking by the "
+                   f"reported relative std: {' > '.join(rk['order_by_relative_std'])}.")
     return "\n".join(out)
 
 
@@ -115,7 +118,9 @@ def _plot(res42: dict[str, Any], res43: dict[str, Any], path: Path) -> None:
         ax.bar(x + 0.2, src, 0.4, label="source")
         ax.set_yscale("log")
         ax.set_xticks(x, MODEL_ROWS, rotation=30, ha="right")
-        ax.set_title(res["differentiator"][:40])
+        ax.set_title(f"{res['study']}: " + ("difference + Butterworth"
+                                            if "Butterworth" in res["differentiator"]
+                                            else "central Jacobi"))
         ax.grid(True, axis="y", alpha=0.3)
     axes[0].set_ylabel("||(X - X̂)/X||  (noise-free)")
     axes[0].legend()

@@ -493,28 +493,39 @@ def _noisy(quick: bool) -> dict[str, Any]:
     for label, filters in (("butterworth", butterworth_filters()),
                            ("jacobi", jacobi_filters())):
         errs: dict[str, list[NDArray[np.float64]]] = {r: [] for r in MODEL_ROWS}
+        rstd: dict[str, list[NDArray[np.float64]]] = {r: [] for r in MODEL_ROWS}
+        rres: dict[str, list[float]] = {r: [] for r in MODEL_ROWS}
         for seed in range(n_seeds):
             noisy = data.with_noise(30.0, kind="amplitude", seed=2000 + seed)
             for row in MODEL_ROWS:
-                errs[row].append(_errors(run_model(row, noisy, filters, bank).estimates, X))
+                res = run_model(row, noisy, filters, bank)
+                errs[row].append(_errors(res.estimates, X))
+                rstd[row].append(res.relative_std)
+                rres[row].append(res.relative_residual)
         table = {}
         for row, e in errs.items():
             E = np.array(e)
             table[row] = {"bias_percent": E.mean(axis=0).tolist(),
                           "spread_percent": E.std(axis=0, ddof=1).tolist(),
                           "rms_error_percent": np.sqrt((E**2).mean(axis=0)).tolist(),
-                          "score": float(np.sqrt(np.mean(E**2)))}
+                          "score": float(np.sqrt(np.mean(E**2))),
+                          "mean_relative_std_percent": float(np.mean(rstd[row])),
+                          "mean_relative_residual": float(np.mean(rres[row]))}
         out[label] = table
     rank = {}
     for label in ("butterworth", "jacobi"):
         t = out[label]
-        mf = min(t["MF+power(1)"]["score"], t["MF+power(2)"]["score"])
-        scores = {"MF+power": mf, "IDIM-WLS": t["IDIM-WLS"]["score"],
-                  "power": t["power"]["score"], "energy": t["energy"]["score"],
-                  "IDIM-OLS": t["IDIM-OLS"]["score"]}
+        best_mf = min(("MF+power(1)", "MF+power(2)"), key=lambda r: t[r]["score"])
+        rows = {"MF+power": best_mf, "IDIM-WLS": "IDIM-WLS", "power": "power",
+                "energy": "energy", "IDIM-OLS": "IDIM-OLS"}
+        scores = {k: t[r]["score"] for k, r in rows.items()}
         order = sorted(scores, key=scores.__getitem__)
+        # the criterion the source applies to its experiments: relative standard deviations
+        rel = {k: t[r]["mean_relative_std_percent"] for k, r in rows.items()}
+        order_rel = sorted(rel, key=rel.__getitem__)
         rank[label] = {"scores": scores, "order": order,
-                       "confirms_source": order == list(SOURCE_RANKING)}
+                       "confirms_source": order == list(SOURCE_RANKING),
+                       "relative_std": rel, "order_by_relative_std": order_rel}
     return {"n_seeds": n_seeds, "snr_db": 30.0, "snr_kind": "amplitude",
             "parameters": list(PARAMS_2R), "differentiators": out, "ranking": rank,
             "source_ranking": list(SOURCE_RANKING)}
@@ -524,17 +535,21 @@ def _render_noisy(result: dict[str, Any]) -> str:
     out = [f"noisy-4.2-4.3: 30 dB (amplitude SNR) on q and tau, {result['n_seeds']} seeds"
            + (" (quick)" if result["quick"] else "")]
     for label, table in result["differentiators"].items():
-        out.append(f"\n{label}: bias % (spread %) per parameter; score = rms error %")
+        out.append(f"\n{label}: bias % (spread %) per parameter; score = rms error %; "
+                   "mean relative std %")
         out.append("  " + f"{'model':12s}" + "".join(f"{p:>17s}" for p in result["parameters"])
-                   + f"{'score':>9s}")
+                   + f"{'score':>9s}{'rel std':>9s}")
         for row, m in table.items():
             cells = "".join(f"{b:8.3f} ({s:6.3f})" for b, s in
                             zip(m["bias_percent"], m["spread_percent"], strict=True))
-            out.append(f"  {row:12s}{cells}{m['score']:9.3f}")
+            out.append(f"  {row:12s}{cells}{m['score']:9.3f}"
+                       f"{m['mean_relative_std_percent']:9.3g}")
         rk = result["ranking"][label]
-        out.append(f"  ranking (best first): {' > '.join(rk['order'])}; source: "
-                   f"{' > '.join(result['source_ranking'])}; confirmed: "
+        out.append(f"  ranking by true error (best first): {' > '.join(rk['order'])}; "
+                   f"source: {' > '.join(result['source_ranking'])}; confirmed: "
                    f"{rk['confirms_source']}")
+        out.append(f"  ranking by mean relative std (the source's criterion): "
+                   f"{' > '.join(rk['order_by_relative_std'])}")
     return "\n".join(out)
 
 
