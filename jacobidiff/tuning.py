@@ -96,6 +96,13 @@ class Design:
         return self.bounds.noise_l2
 
     @property
+    def asymptotic_cutoff(self) -> float:
+        """AlgDiff's asymptotic corner (Hz) of the continuous kernel of :attr:`design`."""
+        from .cutoff import cutoff
+
+        return cutoff(self.design, "asymptotic", fs=self.fs)
+
+    @property
     def relative_error(self) -> float:
         """``(cutoff - target) / target``."""
         return (self.cutoff - self.target) / self.target

@@ -7,6 +7,8 @@ import math
 import mpmath as mp
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy import signal
 
 from jacobidiff import (
@@ -199,3 +201,18 @@ def test_fir_window_comparator_cutoff_on_scipy_grid() -> None:
     f, h = signal.freqz(taps, worN=2 ** 16, fs=1000.0)
     i = int(np.argmax(np.abs(h) < 1 / np.sqrt(2)))
     assert filt.cutoff() == pytest.approx(f[i], abs=2 * (f[1] - f[0]))
+
+
+@settings(max_examples=25)
+@given(st.integers(0, 3), st.integers(8, 120), st.sampled_from([0.0, 1.0, 2.5]),
+       st.integers(0, 2), st.floats(50.0, 20000.0), st.floats(-3.0, 3.0))
+def test_cutoff_invariances(n: int, N: int, kappa: float, q: int, fs: float,
+                            log_gain: float) -> None:
+    # an FIR's response depends on f / fs only, and A(0+) scales with the taps
+    filt = CausalJacobi(order=n, kappa=kappa, mu=1.0, q=q, N=N).fir(1000.0, rule="exact")
+    fc = filt.cutoff()
+    same_taps = FIRFilter(filt.taps * (1000.0 / fs) ** n, fs, n, filt.delay * 1000.0 / fs)
+    assert same_taps.cutoff() == pytest.approx(fc * fs / 1000.0, rel=1e-9)
+    scaled = FIRFilter(-(10.0 ** log_gain) * filt.taps, 1000.0, n, filt.delay,
+                       exactness_degree=-1)
+    assert scaled.cutoff() == pytest.approx(fc, rel=1e-9)

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from jacobidiff import (
     ButterworthDifference,
@@ -114,3 +116,23 @@ def test_cutoff_monotone_in_window_for_source_designs() -> None:
                for N in range(n + 3, 120, 7)]
         assert np.all(np.diff(fcs) < 0)
         assert not any(math.isnan(v) for v in fcs)
+
+
+@settings(max_examples=20)
+@given(st.integers(0, 3), st.sampled_from(["causal", "central"]), st.floats(0.01, 0.12),
+       st.sampled_from([0.5, 2.0, 4.0]), st.integers(0, 2))
+def test_design_picks_the_closest_window(order: int, kind: str, ratio: float, kappa: float,
+                                         q: int) -> None:
+    fs = 500.0
+    target = ratio * fs
+    try:
+        dsg = design(order=order, cutoff=target, fs=fs, kind=kind,  # type: ignore[arg-type]
+                     kappa=kappa, mu=kappa, q=q)
+    except ValueError as exc:  # only when the target is above every realizable window
+        assert "too high" in str(exc)
+        return
+    longer, shorter = dsg.step_cutoffs
+    for other in (longer, shorter):
+        if not math.isnan(other):
+            assert abs(dsg.cutoff - target) <= abs(other - target) * (1 + 1e-12)
+    assert dsg.asymptotic_cutoff > 0
