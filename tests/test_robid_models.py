@@ -222,3 +222,20 @@ def test_identification_result_rendering():
     assert "ZZ1R" in txt and "error %" in txt
     assert res.names == list(robot.parameter_names)
     np.testing.assert_allclose(res.std, res.lsq.std)
+
+
+def test_unexcited_joint_is_reported_as_unidentifiable():
+    """Joint 2 never moves: its friction columns vanish and identify names them."""
+    from robid import IdentifiabilityError
+
+    robot = robots.TwoR()
+    pts = np.array([[0.0, 0.4], [1.5, 0.4], [-1.0, 0.4], [0.5, 0.4]])
+    traj = QuinticViaPoints(pts, [0.0, 2.0, 4.0, 6.0])
+    t = np.arange(601) / FS
+    q, qd, qdd = traj.evaluate(t)
+    tau = robot.torque(robot.reference_parameters, q, qd, qdd)
+    data = SimulationData(t=t, q=q, tau=tau, qd=qd, qdd=qdd, q_ref=q, fs=FS)
+    with pytest.raises(IdentifiabilityError) as info:
+        identify(data, robot, "idim", filters=_exact_filters(data), trim=0.5)
+    assert {"Fv2", "Fs2"} <= set(info.value.unidentifiable)
+    assert "Fv2" in str(info.value)
