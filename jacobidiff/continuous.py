@@ -58,6 +58,8 @@ def _exp_sum(wt: NDArray[np.float64], nodes: NDArray[np.float64],
     On a uniform grid the exponentials of each block of 64 frequencies are obtained from the
     previous block by one complex multiplication (no transcendental calls), which makes 1000
     frequencies cheap even with a few hundred nodes; otherwise they are evaluated directly.
+    The sums use ``einsum`` rather than BLAS: many small threaded ``gemv`` calls can stall
+    for milliseconds each on a loaded machine.
     """
     out = np.empty(wt.shape, dtype=np.complex128)
     size = wt.size
@@ -66,7 +68,8 @@ def _exp_sum(wt: NDArray[np.float64], nodes: NDArray[np.float64],
     if not uniform:
         block = max(1, 4_000_000 // max(nodes.size, 1))
         for s in range(0, size, block):
-            out[s:s + block] = np.exp(-1j * np.outer(wt[s:s + block], nodes)) @ coef
+            out[s:s + block] = np.einsum("ij,j->i", np.exp(-1j * np.outer(wt[s:s + block], nodes)),
+                                         coef)
         return out
     b = 64
     first = np.exp(-1j * np.outer(wt[:b], nodes))
@@ -74,7 +77,7 @@ def _exp_sum(wt: NDArray[np.float64], nodes: NDArray[np.float64],
     cur = first
     for s in range(0, size, b):
         m = min(b, size - s)
-        out[s:s + m] = cur[:m] @ coef
+        out[s:s + m] = np.einsum("ij,j->i", cur[:m], coef)
         cur = cur * rot
         if (s // b) % 8 == 7:  # re-anchor now and then so rounding cannot accumulate
             cur = np.exp(-1j * np.outer(wt[s + b:s + 2 * b], nodes)) if s + b < size else cur
