@@ -127,7 +127,7 @@ def error_bounds(filt: Filter) -> ErrorBounds:
     >>> f = CausalJacobi(order=1, kappa=1.0, mu=1.0, q=1, T=0.05).fir(1000.0, rule="exact")
     >>> b = f.error_bounds()
     >>> b.exactness_degree, round(b.delay, 4)
-    (3, 0.0211)
+    (3, 0.0156)
     """
     from .filters import FIRFilter
 

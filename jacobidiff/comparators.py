@@ -68,6 +68,13 @@ class ButterworthDifference:
     zero_phase : bool, default True
         Forward–backward filtering and central differences (off-line, delay 0) if true;
         forward filtering and backward differences (on-line) otherwise.
+
+    Examples
+    --------
+    >>> from jacobidiff import ButterworthDifference
+    >>> bw = ButterworthDifference(order=2, filter_order=6, cutoff=8.0).realize(fs=100.0)
+    >>> bw.delay, round(bw.cutoff(), 2)
+    (0.0, 7.3)
     """
 
     order: int
@@ -335,6 +342,13 @@ class SavitzkyGolay:
     pos : int, optional
         Window index of the estimated sample (0 = oldest); default the centre (off-line,
         delay 0). ``pos = window_length - 1`` gives the causal end-point estimate.
+
+    Examples
+    --------
+    >>> from jacobidiff import SavitzkyGolay
+    >>> sg = SavitzkyGolay(order=1, window_length=21, polyorder=3).realize(fs=100.0)
+    >>> sg.lead, sg.exactness_degree
+    (10, 4)
     """
 
     order: int

@@ -206,6 +206,15 @@ def cutoff(item: Filter | FrequencyResponse | _JacobiBase, definition: str = "-3
     -------
     float
         Cutoff in Hz.
+
+    Examples
+    --------
+    >>> from jacobidiff import CausalJacobi, cutoff
+    >>> d = CausalJacobi(order=2, kappa=2.0, mu=2.0, q=1, T=0.054)
+    >>> round(cutoff(d.fir(1000.0, rule="exact")), 2)
+    26.25
+    >>> round(cutoff(d, "asymptotic"), 2)
+    27.06
     """
     from .filters import Filter
     from .frequency import FrequencyResponse

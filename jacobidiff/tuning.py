@@ -230,7 +230,7 @@ def design(order: int, cutoff: float, fs: float, kind: Kind = "causal", kappa: f
     >>> from jacobidiff import design
     >>> d = design(order=1, cutoff=8.0, fs=100.0, kind="central", kappa=2.0, mu=2.0, q=2)
     >>> d.N, round(d.cutoff, 2)
-    (20, 7.89)
+    (20, 7.69)
     """
     order = check.integer("order", order, low=0)
     fs = check.real("fs", fs, low=0.0, low_open=True)

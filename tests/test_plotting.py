@@ -66,3 +66,15 @@ def test_bad_arguments() -> None:
     _, ax = plt.subplots()
     with pytest.raises(ValueError, match="axes"):
         bode_plot(filt, axes=ax)
+
+
+def test_docstring_examples_of_the_analysis_modules() -> None:
+    import doctest
+    import importlib
+
+    for name in ("frequency", "cutoff", "bounds", "continuous", "tuning", "comparators",
+                 "plotting"):
+        mod = importlib.import_module(f"jacobidiff.{name}")
+        result = doctest.testmod(mod, optionflags=doctest.ELLIPSIS)
+        assert result.failed == 0, name
+        assert result.attempted > 0 or name == "frequency", name
