@@ -74,6 +74,26 @@ class Identification:
         """Number of equations."""
         return self.lsq.n_equations
 
+    @property
+    def relative_residual_percent(self) -> float:
+        """``100 ||Y - W X|| / ||Y||``."""
+        return self.lsq.relative_residual_percent
+
+    @property
+    def residual_norm(self) -> float:
+        """``||Y - W X||``."""
+        return self.lsq.residual_norm
+
+    @property
+    def sigma_rho(self) -> float:
+        """``||Y - W X|| / sqrt(r - c)``."""
+        return self.lsq.sigma_rho
+
+    @property
+    def max_relative_residual(self) -> float:
+        """``max |Y - W X| / max |Y|``."""
+        return self.lsq.max_relative_residual
+
     def errors_percent(self, true_values: ArrayLike) -> NDArray[np.float64]:
         """``100 (X_hat - X) / X`` for each parameter."""
         X = np.asarray(true_values, dtype=float)

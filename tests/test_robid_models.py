@@ -239,3 +239,12 @@ def test_unexcited_joint_is_reported_as_unidentifiable():
         identify(data, robot, "idim", filters=_exact_filters(data), trim=0.5)
     assert {"Fv2", "Fs2"} <= set(info.value.unidentifiable)
     assert "Fv2" in str(info.value)
+
+
+def test_identification_exposes_every_statistic():
+    data = _data()
+    robot = robots.TwoR()
+    res = identify(data, robot, "power", filters=_exact_filters(data), trim=2.0)
+    for name in ("relative_residual_percent", "residual_norm", "sigma_rho",
+                 "max_relative_residual", "cond", "n_equations", "relative_residual"):
+        assert getattr(res, name) == getattr(res.lsq, name)

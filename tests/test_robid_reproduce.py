@@ -130,5 +130,7 @@ def test_noisy_full():
     assert res["n_seeds"] >= 20
     for label in ("butterworth", "jacobi"):
         scores = res["ranking"][label]["scores"]
-        # what the simulation shows (docs/robid.md): IDIM-WLS is the most accurate model
+        # what the simulation shows (docs/robid.md): IDIM-WLS is the most accurate model,
+        # while the reported relative standard deviations put MF + power first
         assert min(scores, key=scores.__getitem__) == "IDIM-WLS"
+        assert res["ranking"][label]["order_by_relative_std"][:2] == ["MF+power", "IDIM-WLS"]
