@@ -250,7 +250,7 @@ def _stats(W: NDArray[np.float64], Y: NDArray[np.float64], X: NDArray[np.float64
 
 def solve(W: ArrayLike, Y: ArrayLike, parameter_names: Sequence[str], method: str = "ols", *,
           row_groups: ArrayLike | None = None, units: Sequence[str] | None = None,
-          rtol: float = RANK_RTOL) -> LSQResult:
+          rtol: float = RANK_RTOL, damp: float = 0.0) -> LSQResult:
     """Solve ``Y = W X + rho`` in the least-squares sense.
 
     Parameters
@@ -272,6 +272,9 @@ def solve(W: ArrayLike, Y: ArrayLike, parameter_names: Sequence[str], method: st
         Parameter units, used in :meth:`LSQResult.table`.
     rtol : float
         Relative tolerance of the rank test (see :func:`check_identifiable`).
+    damp : float
+        ``"lsmr"`` only: Tikhonov damping of the column-scaled problem (the source's ILS
+        regularization, ``lambda = 0.001``); ``0`` solves the plain least-squares problem.
 
     Returns
     -------
@@ -345,7 +348,8 @@ def solve(W: ArrayLike, Y: ArrayLike, parameter_names: Sequence[str], method: st
 
         # column scaling makes LSMR converge independently of parameter units
         norms = np.linalg.norm(Wa, axis=0)
-        out = lsmr(Wa / norms, Ya, atol=1e-14, btol=1e-14, maxiter=20 * c + 100)
+        dmp = check.real("damp", damp, low=0.0)
+        out = lsmr(Wa / norms, Ya, damp=dmp, atol=1e-14, btol=1e-14, maxiter=20 * c + 100)
         X = np.asarray(out[0], dtype=float) / norms
     else:
         X = _ols(Wa, Ya)

@@ -224,6 +224,9 @@ def simulate(robot: RobotModel, X: ArrayLike, trajectory: Trajectory, fs: float 
     """
     fs = check.real("fs", fs, low=0.0, low_open=True)
     Xa = np.asarray(X, dtype=float)
+    if trajectory.n_joints != robot.n_joints:
+        raise ValueError(f"trajectory has {trajectory.n_joints} joints but the robot has "
+                         f"{robot.n_joints}")
     nsub = check.integer("substeps", substeps, low=1)
     if n_samples is None:
         n = math.floor(trajectory.duration * fs + 1e-9) + 1

@@ -122,3 +122,15 @@ def test_noise_free_recovers_exactly_and_scaling_invariance(seed, scale):
     W2[:, 0] *= scale
     res2 = solve(W2, Y, list("abc"))
     np.testing.assert_allclose(res2.estimates[0] * scale, res.estimates[0], rtol=1e-8)
+
+
+def test_lsmr_damping_is_tikhonov_on_scaled_columns():
+    W, _, Y = _system(5)
+    lam = 0.3
+    res = solve(W, Y, list("abcd"), "lsmr", damp=lam)
+    n = np.linalg.norm(W, axis=0)
+    Ws = W / n
+    z = np.linalg.solve(Ws.T @ Ws + lam**2 * np.eye(4), Ws.T @ Y)
+    np.testing.assert_allclose(res.estimates, z / n, rtol=1e-7)
+    with pytest.raises(ValueError, match="damp"):
+        solve(W, Y, list("abcd"), "lsmr", damp=-1.0)

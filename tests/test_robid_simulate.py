@@ -160,3 +160,9 @@ def test_simulation_data_with_noise():
     np.testing.assert_allclose(snr(data.q, noisy.q - data.q), 30.0)
     np.testing.assert_allclose(snr(data.tau, noisy.tau - data.tau), 30.0)
     assert noisy.qd is data.qd
+
+
+def test_simulate_rejects_a_trajectory_of_the_wrong_size():
+    traj = QuinticViaPoints.random(3, 1, duration=1.0)
+    with pytest.raises(ValueError, match="trajectory has 1 joints but the robot has 2"):
+        simulate(TwoR(), TwoR().reference_parameters, traj)
