@@ -1,0 +1,173 @@
+"""§3.4: IDIM with iterative learning and computed-torque PID control (IDIM-ILIC).
+
+The controller is the computed torque (3.18) with the *current* estimate ``X_hat``:
+
+    tau = D(q_m, qd_b, w) X_hat,   w = qdd_r + Kd (qd_r - qd_b) + Kp e + Ki int e,
+
+``e = q_r - q_m``, ``qd_b`` the two-step backward difference of the measured position
+(§3.4.2). Every ``period`` seconds the IDIM is re-solved by ordinary least squares on the
+last ``window`` seconds of measurements, with causal Jacobi differentiators for ``q``,
+``qd``, ``qdd`` and the torque, and the estimates shifted onto one time line by their
+known delays (:func:`robid.models.processing.estimate_states`). The filters need their
+own window of history, so a solve at ``t`` uses the measurements of
+``[t - window - T_max, t]`` (``T_max`` the longest filter window) and yields rows for the
+estimated instants ``[t - window - T_max + T_max, t - d_2]`` once enough data exist; the
+first solve happens at the first multiple of ``period`` with a full window (6 s with
+the source's 3 s / 4.5 s / 0.9 s).
+
+:func:`causal_jacobi_filters` builds the source's set: ``kappa = 0.94``, ``mu = 0``,
+windows 0.1 / 0.5 / 0.9 s for orders 0 / 1 / 2, ``q = 1`` at the optimal ``xi``: the
+delays 0.0348 / 0.182 / 0.339 s that the source quotes for "q = 2" (SPEC §2 errata).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from jacobidiff import _validation as check
+
+from ..models.processing import FilterSet
+from ..robots.base import RobotModel
+from .loop import Array, BackwardDifference, MeasuredRun
+
+
+def causal_jacobi_filters(fs: float, kappa: float = 0.94, mu: float = 0.0, q: int = 1,
+                          windows: tuple[float, float, float] = (0.1, 0.5, 0.9),
+                          rule: str = "exact") -> FilterSet:
+    """Causal Jacobi differentiators for orders 0 / 1 / 2 (§3.4.2), torque = position filter.
+
+    ``rule="exact"``: taps satisfying the discrete moment conditions (no low-frequency
+    bias; SPEC §4). Delays ``T xi`` with ``xi`` optimal for ``q``.
+    """
+    from jacobidiff import CausalJacobi
+
+    f = [CausalJacobi(n, kappa, mu, q, T=T).fir(fs, rule)  # type: ignore[arg-type]
+         for n, T in zip((0, 1, 2), windows, strict=True)]
+    return FilterSet(f[0], f[1], f[2])
+
+
+@dataclass(frozen=True)
+class IdentificationRecord:
+    """One re-identification: when, on which estimated instants, and the result."""
+
+    t: float
+    t_first: float
+    t_last: float
+    estimate: Array
+    n_equations: int
+    cond: float
+    accepted: bool
+
+
+@dataclass(eq=False)
+class IterativeIDIMController:
+    """Computed-torque PID whose model is re-identified periodically (IDIM-ILIC).
+
+    Parameters
+    ----------
+    robot : RobotModel
+        Model structure used by the controller and the identification.
+    X0 : array_like
+        Initial estimate (the source: ``ZZ1R = 1``, ``ZZ2 = 0.5``, others 0).
+    kp, kd, ki : array_like
+        Per-joint gains (Appendix A.4).
+    filters : FilterSet
+        Causal differentiators (see :func:`causal_jacobi_filters`).
+    period : float
+        Seconds between identifications (3 s).
+    window : float
+        Identification window in s (4.5 s).
+    velocity_steps : {1, 2}
+        Backward difference of the velocity feedback (2 in §3.4).
+    lsq : {"ols", "wls"}
+        Least-squares method.
+    reject_non_physical : bool
+        Keep the previous estimate when the new one gives an inertia matrix that is not
+        positive definite on a grid of configurations (a safeguard of ours: such a model
+        makes the computed torque unstable; the source does not mention one).
+    """
+
+    robot: RobotModel
+    X0: ArrayLike
+    kp: ArrayLike
+    kd: ArrayLike
+    ki: ArrayLike
+    filters: FilterSet
+    period: float = 3.0
+    window: float = 4.5
+    velocity_steps: int = 2
+    lsq: str = "ols"
+    reject_non_physical: bool = True
+
+    def __post_init__(self) -> None:
+        n = self.robot.n_joints
+        self.fs = float(self.filters.fs)
+        self.period = check.real("period", self.period, low=0.0, low_open=True)
+        self.window = check.real("window", self.window, low=0.0, low_open=True)
+        check.choice("lsq", self.lsq, ("ols", "wls"))
+        self.X_hat = self.robot._params(self.X0).copy()
+        self._kp = np.broadcast_to(np.asarray(self.kp, dtype=float), (n,)).copy()
+        self._kd = np.broadcast_to(np.asarray(self.kd, dtype=float), (n,)).copy()
+        self._ki = np.broadcast_to(np.asarray(self.ki, dtype=float), (n,)).copy()
+        self._vel = BackwardDifference(self.fs, self.velocity_steps)
+        self._eint = np.zeros(n)
+        taps = [getattr(f, "ntaps", 1) for f in (self.filters.position, self.filters.velocity,
+                                                  self.filters.acceleration)]
+        self._history_len = int(round(self.window * self.fs)) + max(taps)
+        self._every = int(round(self.period * self.fs))
+        self._q: list[Array] = []
+        self._tau: list[Array] = []
+        self.records: list[IdentificationRecord] = []
+        self.history_t: list[float] = []
+        self.history_X: list[Array] = []
+
+    def control(self, k: int, t: float, q_meas: Array, ref: tuple[Array, Array, Array]
+                ) -> Array:
+        """Re-identify when due, then the computed torque of sample ``k``."""
+        if k > 0 and k % self._every == 0 and len(self._q) >= self._history_len:
+            self._identify(t)
+        self.history_t.append(t)
+        self.history_X.append(self.X_hat.copy())
+        qd = self._vel(q_meas)
+        e = ref[0] - q_meas
+        w = ref[2] + self._kd * (ref[1] - qd) + self._kp * e + self._ki * self._eint
+        self._eint = self._eint + e / self.fs
+        self._q.append(np.array(q_meas, dtype=float))
+        return np.asarray(self.robot.regressor(q_meas[None, :], qd[None, :], w[None, :])[0]
+                          @ self.X_hat)
+
+    def observe_torque(self, k: int, tau_meas: Array) -> None:
+        """Store the measured torque of sample ``k``."""
+        self._tau.append(np.array(tau_meas, dtype=float))
+
+    def _identify(self, t: float) -> None:
+        from ..models.idim import idim_system
+
+        m = self._history_len
+        q = np.asarray(self._q[-m:])
+        tau = np.asarray(self._tau[-m:])
+        tt = t - (np.arange(m)[::-1] + 1) / self.fs       # samples k-m .. k-1
+        sys_ = idim_system(MeasuredRun(tt, q, tau), self.robot, self.filters, decimation=1)
+        res = sys_.solve(self.lsq)
+        X_new = np.asarray(res.estimates, dtype=float).copy()
+        accepted = not self.reject_non_physical or _positive_definite(self.robot, X_new)
+        if accepted:
+            self.X_hat = X_new
+        self.records.append(IdentificationRecord(t, float(sys_.t.min()), float(sys_.t.max()),
+                                                 X_new, res.n_equations, float(res.cond),
+                                                 accepted))
+
+    def history(self) -> tuple[Array, Array]:
+        """``(t, X_hat)`` used at every sample."""
+        return np.asarray(self.history_t), np.asarray(self.history_X)
+
+
+def _positive_definite(robot: RobotModel, X: Array) -> bool:
+    """Whether ``M(q)`` is positive definite on a grid of configurations."""
+    rng = np.random.default_rng(0)
+    q = rng.uniform(-np.pi, np.pi, (32, robot.n_joints))
+    M = robot.inertia_matrix(X, q)
+    return bool(np.all(np.linalg.eigvalsh(0.5 * (M + np.swapaxes(M, 1, 2))) > 0))

@@ -1,0 +1,266 @@
+"""Reproduction studies of the online chapters, as :class:`robid.reproduce.Study` objects.
+
+``ONLINE_STUDIES`` maps a name to a study (``run(quick) -> dict``, ``render(dict) ->
+str``); the CLI registry imports it. Set-ups (ours where the source is silent, stated in
+every result under ``"setup"``):
+
+* ``online-iterative`` (§3.4): 2R, true ``X`` of SPEC errata (b), 1 kHz, computed-torque
+  PID with the Appendix A.4 gains (``w = 1`` / ``10`` rad/s for joints 1 / 2), two-step
+  backward-difference velocity, IDIM-OLS every 3 s on the last 4.5 s with causal Jacobi
+  (``kappa = 0.94``, ``mu = 0``, ``q = 1`` at optimal ``xi``, 0.1 / 0.5 / 0.9 s, exact
+  taps), initial estimate ``ZZ1R = 1``, ``ZZ2 = 0.5``, others 0; reference: rest-to-rest
+  quintics every 4 s through random points in ``[-3, 3]`` rad (slow enough for the 0.9 s
+  acceleration window). Full: 15 s unchanged, then 18 s with ``ZZ1R -> 8`` at 9 s.
+* ``online-simplified`` (chapter 5): 2R, 1 kHz, estimator on 0.1 s, JMF (5.9)
+  ``l = 10..30``, ``k = 0, 1``, 100 Hz adaptation, bounded steps 0.02 kg m^2 / 0.5 N m,
+  initial ``M = [[1.5, 0.5], [0.5, 0.5]]``, ``N = 0``, one-step backward difference;
+  reference: quintics every 1 s through random points in ``[-1, 1]`` rad; ``ZZ1R`` 3.5 ->
+  5 at 2 s -> 4 at 5 s; the 30 dB case with ``w = 20`` rad/s gains and the estimator's
+  excitation gate; slower (amplitude / 10, window 0.2 s) and faster (amplitude x 10,
+  window 0.05 s) references.
+* ``didim`` (§1.4): 2R at 100 Hz, computed-torque PID with a nominal model ``0.8 X``,
+  30 dB (amplitude SNR) on ``q`` and ``tau``; DIDIM from ``0.5 X`` vs IDIM-OLS with the
+  forward-backward Butterworth + central difference of the offline studies.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ..reproduce import Study
+from ..robots import TwoR
+from ..trajectories import QuinticViaPoints
+from .loop import ClosedLoopRun, noise_std_for_snr, pid_gains, run_closed_loop
+from .simplified import AdaptiveController, SimplifiedModelEstimator, true_simplified_terms
+
+FS = 1000.0
+PARAMS = ("ZZ1R", "ZZ2", "LMX2", "LMY2", "Fv1", "Fs1", "Fv2", "Fs2")
+
+
+def _percent(est: np.ndarray, X: np.ndarray) -> list[float]:
+    return [float(v) for v in 100.0 * (est - X) / X]
+
+
+# --------------------------------------------------------------------------------------
+# §3.4 iterative IDIM
+
+
+def iterative_run(duration: float, jump: bool) -> tuple[ClosedLoopRun, Any]:
+    """One IDIM-ILIC run (``jump``: ``ZZ1R`` becomes 8 at t = 9 s)."""
+    from .iterative import IterativeIDIMController, causal_jacobi_filters
+
+    robot = TwoR()
+    X = robot.reference_parameters
+    n_moves = int(duration // 4) + 1
+    traj = QuinticViaPoints.random(n_moves + 1, 2, duration=4.0 * n_moves, low=-3.0,
+                                   high=3.0, seed=1)
+    kp, kd, ki = pid_gains([1.0, 10.0])
+    X0 = np.zeros(8)
+    X0[0], X0[1] = 1.0, 0.5
+    ctrl = IterativeIDIMController(robot, X0, kp, kd, ki, causal_jacobi_filters(FS))
+
+    def plant(t: float) -> np.ndarray:
+        Y = X.copy()
+        if jump and t >= 9.0:
+            Y[0] = 8.0
+        return Y
+
+    return run_closed_loop(robot, plant, ctrl, traj, FS, duration), ctrl
+
+
+def _iterative_summary(run: ClosedLoopRun, ctrl: Any) -> dict[str, Any]:
+    recs = []
+    for r in ctrl.records:
+        Xt = run.plant_parameters[min(int(round(r.t_last * FS)), run.t.size - 1)]
+        recs.append({"t": r.t, "window": [r.t_first, r.t_last], "accepted": r.accepted,
+                     "estimate": [float(v) for v in r.estimate],
+                     "error_percent": _percent(r.estimate, Xt), "cond": r.cond})
+    per_second = [float(np.max(np.abs(run.tracking_error[(run.t >= a) & (run.t < a + 1)])))
+                  for a in range(int(run.t[-1]))]
+    return {"identifications": recs, "max_error_per_second": per_second,
+            "max_error_after_6s": run.max_tracking_error(6.0)}
+
+
+def _iterative(quick: bool) -> dict[str, Any]:
+    out: dict[str, Any] = {"setup": "see robid.online.studies", "parameters": list(PARAMS)}
+    run, ctrl = iterative_run(9.0 if quick else 15.0, jump=False)
+    out["stationary"] = _iterative_summary(run, ctrl)
+    if not quick:
+        run, ctrl = iterative_run(18.0, jump=True)
+        out["jump"] = _iterative_summary(run, ctrl)
+    return out
+
+
+def _render_iterative(res: dict[str, Any]) -> str:
+    lines = ["online-iterative: IDIM-ILIC on the 2R (§3.4)" + (" (quick)" if res["quick"]
+                                                               else "")]
+    for case in ("stationary", "jump"):
+        if case not in res:
+            continue
+        c = res[case]
+        lines.append(f"\n{case}: max |e| after 6 s = {c['max_error_after_6s']:.4f} rad")
+        lines.append("  t    window          " + " ".join(f"{p:>8s}" for p in PARAMS))
+        for r in c["identifications"]:
+            lines.append(f"  {r['t']:4.1f} [{r['window'][0]:5.2f},{r['window'][1]:5.2f}] "
+                         + " ".join(f"{e:8.2f}" for e in r["error_percent"])
+                         + ("" if r["accepted"] else "  (rejected)"))
+        lines.append("  max |e| per second: " + " ".join(f"{v:.3f}"
+                                                         for v in c["max_error_per_second"]))
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------
+# chapter 5 simplified model
+
+
+def simplified_run(duration: float, *, jumps: bool = True, amplitude: float = 1.0,
+                   window: float = 0.1, w: tuple[float, float] = (1.0, 10.0),
+                   snr_db: float | None = None, seed: int = 3
+                   ) -> tuple[ClosedLoopRun, AdaptiveController]:
+    """One run of the adaptive controller with the real-time simplified-model estimator."""
+    robot = TwoR()
+    X = robot.reference_parameters
+    n_moves = int(duration) + 1
+    traj = QuinticViaPoints.random(n_moves + 1, 2, duration=float(n_moves), low=-amplitude,
+                                   high=amplitude, seed=1)
+    kp, kd, ki = pid_gains(list(w))
+
+    def plant(t: float) -> np.ndarray:
+        Y = X.copy()
+        if jumps and t >= 2.0:
+            Y[0] = 5.0 if t < 5.0 else 4.0
+        return Y
+
+    def controller(min_exc: float = 0.0) -> AdaptiveController:
+        est = SimplifiedModelEstimator(2, FS, window, max_step_M=0.02, max_step_N=0.5,
+                                       min_excitation=min_exc)
+        return AdaptiveController(est, kp, kd, ki, M0=[[1.5, 0.5], [0.5, 0.5]],
+                                  update_every=10)
+
+    if snr_db is None:
+        ctrl = controller()
+        return run_closed_loop(robot, plant, ctrl, traj, FS, duration), ctrl
+    pilot = run_closed_loop(robot, plant, controller(), traj, FS, duration)
+    sq = noise_std_for_snr(pilot.q_ref, snr_db)
+    st = noise_std_for_snr(pilot.tau, snr_db)
+    probe = controller()
+    ctrl = controller(3.0 * probe.estimator.excitation_floor(float(np.max(sq))))
+    run = run_closed_loop(robot, plant, ctrl, traj, FS, duration, q_noise=sq, tau_noise=st,
+                          seed=seed)
+    return run, ctrl
+
+
+def simplified_summary(run: ClosedLoopRun, ctrl: AdaptiveController,
+                       changes: tuple[float, ...] = ()) -> dict[str, Any]:
+    """Tracking errors, ``M_11`` reaction times after each change and estimate quality."""
+    robot = TwoR()
+    _, Mh, _ = ctrl.history()
+    Mt = np.concatenate([true_simplified_terms(robot, run.plant_parameters[k],
+                                               run.q[k:k + 1], run.qd[k:k + 1])[0]
+                         for k in range(run.t.size)])
+    rel = np.abs(Mh[:, 0, 0] - Mt[:, 0, 0]) / Mt[:, 0, 0]
+    reaction = []
+    for tc in changes:
+        sel = np.nonzero((run.t >= tc) & (rel <= 0.05))[0]
+        reaction.append(float(run.t[sel[0]] - tc) if sel.size else None)
+    after = run.t >= 1.0
+    return {"max_error_after_1s": run.max_tracking_error(1.0),
+            "max_error": run.max_tracking_error(0.0),
+            "M11_reaction_time_s": reaction, "changes_s": list(changes),
+            "M11_median_relative_error_after_1s": float(np.median(rel[after])),
+            "M11_final": float(Mh[-1, 0, 0]), "M11_true_final": float(Mt[-1, 0, 0])}
+
+
+def _simplified(quick: bool) -> dict[str, Any]:
+    dur = 6.0 if quick else 8.0
+    out: dict[str, Any] = {"setup": "see robid.online.studies"}
+    run, ctrl = simplified_run(dur, jumps=False)
+    out["nominal"] = simplified_summary(run, ctrl)
+    run, ctrl = simplified_run(dur)
+    out["inertia_jumps"] = simplified_summary(run, ctrl, (2.0, 5.0))
+    run, ctrl = simplified_run(dur, jumps=False, w=(20.0, 20.0), snr_db=30.0)
+    out["noise_30dB_high_gains"] = simplified_summary(run, ctrl)
+    if not quick:
+        run, ctrl = simplified_run(dur, jumps=False, amplitude=0.1, window=0.2)
+        out["slower_reference"] = simplified_summary(run, ctrl)
+        run, ctrl = simplified_run(dur, jumps=False, amplitude=10.0, window=0.05)
+        out["faster_reference"] = simplified_summary(run, ctrl)
+    return out
+
+
+def _render_simplified(res: dict[str, Any]) -> str:
+    lines = ["online-simplified: adaptive control with the chapter-5 estimator"
+             + (" (quick)" if res["quick"] else "")]
+    for k, v in res.items():
+        if isinstance(v, dict):
+            rt = ", ".join("-" if x is None else f"{x:.2f} s" for x in v["M11_reaction_time_s"])
+            lines.append(f"  {k:24s} max|e| after 1 s {v['max_error_after_1s']:.4f} rad; "
+                         f"M11 median rel. error {100 * v['M11_median_relative_error_after_1s']:.1f}"
+                         f" %" + (f"; M11 within 5 % after {rt}" if rt else ""))
+    return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------
+# §1.4 DIDIM
+
+
+def didim_experiment(quick: bool, seed: int = 5) -> dict[str, Any]:
+    """DIDIM and IDIM-OLS on one noisy closed-loop experiment."""
+    from ..identify import identify
+    from ..reproduce import butterworth_filters
+    from ..simulate import ComputedTorquePID, simulate
+    from .didim import didim
+
+    robot = TwoR()
+    X = robot.reference_parameters
+    dur = 20.0 if quick else 49.99
+    traj = QuinticViaPoints.random(12 if quick else 30, 2, duration=dur, seed=0)
+    kp, kd, ki = pid_gains([10.0, 10.0])
+    Xc = 0.8 * X
+
+    def factory() -> ComputedTorquePID:
+        return ComputedTorquePID(robot, Xc, kp, kd, ki)  # type: ignore[arg-type]
+
+    data = simulate(robot, X, traj, fs=100.0, controller=factory())
+    noisy = data.with_noise(30.0, seed=np.random.default_rng(seed))
+    res = didim(robot, noisy.tau, traj, 100.0, factory, 0.5 * X)
+    idim = identify(noisy, robot, "idim", filters=butterworth_filters(), trim=2.0)
+    return {"parameters": list(PARAMS), "true": [float(v) for v in X],
+            "didim": [float(v) for v in res.estimates],
+            "didim_error_percent": _percent(res.estimates, X),
+            "idim_ols": [float(v) for v in idim.estimates],
+            "idim_error_percent": _percent(np.asarray(idim.estimates), X),
+            "iterations": res.n_iterations, "converged": res.converged, "reason": res.reason,
+            "relative_residuals": [it.relative_residual for it in res.iterations]}
+
+
+def _didim(quick: bool) -> dict[str, Any]:
+    return didim_experiment(quick)
+
+
+def _render_didim(res: dict[str, Any]) -> str:
+    lines = [f"didim: 2R, 30 dB, {res['iterations']} Gauss-Newton steps ({res['reason']})"
+             + (" (quick)" if res["quick"] else ""),
+             f"  {'param':6s} {'true':>7s} {'DIDIM':>9s} {'err %':>8s} {'IDIM-OLS':>9s} "
+             f"{'err %':>8s}"]
+    for i, p in enumerate(res["parameters"]):
+        lines.append(f"  {p:6s} {res['true'][i]:7.4f} {res['didim'][i]:9.5f} "
+                     f"{res['didim_error_percent'][i]:8.2f} {res['idim_ols'][i]:9.5f} "
+                     f"{res['idim_error_percent'][i]:8.2f}")
+    return "\n".join(lines)
+
+
+ONLINE_STUDIES: dict[str, Study] = {
+    "online-iterative": Study("online-iterative", "IDIM with iterative learning and "
+                              "computed-torque PID, causal Jacobi (§3.4)", _iterative,
+                              _render_iterative),
+    "online-simplified": Study("online-simplified", "simplified-model real-time estimator "
+                               "and adaptive control (chapter 5)", _simplified,
+                               _render_simplified),
+    "didim": Study("didim", "DIDIM closed-loop output error vs IDIM-OLS, 30 dB (§1.4)",
+                   _didim, _render_didim),
+}
+
+__all__ = ["ONLINE_STUDIES"]
