@@ -17,10 +17,19 @@ Protocol
   (one-sided boundary kernels of the same exactness degree), the Butterworth comparators
   their one-sided differences (2.12) after ``sosfiltfilt``; peers their own end handling.
 * Second derivatives of ``pynumdiff`` (first-derivative methods) apply the method twice.
-* † ``kappa = mu = 4, q = 10`` was picked by a grid search (``kappa = mu`` in 2..20,
-  ``q`` in 2..10) of the interior RMSE on noise 1 with seeds 0-2, which the table does not
-  use (its seeds are 1000-1007 and 2000-2007): high ``q`` flattens the pass band at a
-  fixed cutoff, so less of the 15 Hz component is lost.
+* † ``kappa = mu = 2, q = 20`` (first derivative) and ``kappa = mu = 1, q = 20`` (second)
+  were picked by grid searches of the interior RMSE on noise 1 with seeds 0-2 and 1 s
+  signals, which the table does not use (its seeds are 1000-1007 and 2000-2007):
+  ``kappa = mu`` in {2, 4, 8, 12, 20} x ``q`` in {2, 4, 6, 8, 10}, then ``kappa = mu`` in
+  {1, 2, 4, 6} x ``q`` in {10, 12, 14, 16, 20}. A high ``q`` flattens the pass band at a
+  fixed cutoff (the window grows to keep the cutoff), so less of the 15 Hz component is
+  lost while the noise gain stays comparable.
+* ‡ Rows marked "uniform-weight edges" are *not* the library's ``edges="shrink"``: inside
+  they are the Jacobi filter, at the ends the polynomial fit of the same window and degree
+  with uniform weights (Savitzky–Golay boundary fit). The library's boundary kernels use
+  the kernel's weight ``(1 - tau)^mu tau^kappa``, which vanishes at the window ends, so for
+  large ``kappa, mu`` or ``q`` they extrapolate a high-degree fit from data that carries
+  almost no weight near the estimated instant; these rows measure the proposed fix.
 """
 
 from __future__ import annotations
@@ -49,6 +58,8 @@ FREQS = (4.0, 9.0, 15.0)
 OUT = Path(__file__).with_name("ACCURACY.md")
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "analysis.md"
 Estimator = Callable[[np.ndarray], np.ndarray]
+#: † (kappa = mu, q) per derivative order, from the grid search described in the docstring
+TUNED = {1: (2.0, 20), 2: (1.0, 20)}
 
 
 def truth(t: np.ndarray, order: int) -> np.ndarray:
@@ -84,6 +95,19 @@ def impulse_filter(run: Estimator, order: int, length: int = 4001) -> FIRFilter:
     return FIRFilter(taps, FS, order, 0.0, lead=half, exactness_degree=-1)
 
 
+def uniform_edges(filt: FIRFilter) -> Estimator:
+    """‡ The Jacobi filter inside, and at the ends (incomplete windows) the boundary fits of
+    the same window and degree with *uniform* weights (Savitzky–Golay ``shrink``) instead of
+    the kernel's weight, which vanishes at the window ends. Not the library's
+    ``edges="shrink"``: a measured proposal for it."""
+    sg = SavitzkyGolay(filt.order, filt.ntaps, int(filt.exactness_degree or 0)).realize(FS)
+
+    def run(x: np.ndarray) -> np.ndarray:
+        inner = filt.apply(x)
+        return np.asarray(np.where(np.isnan(inner), sg.apply(x, edges="shrink"), inner))
+    return run
+
+
 def ours(order: int, target: float) -> list[Method]:
     out = []
     for label, kw in (("central Jacobi κ=μ=2 q=2 (exact)", {"kappa": 2.0, "mu": 2.0, "q": 2}),
@@ -91,10 +115,17 @@ def ours(order: int, target: float) -> list[Method]:
                       ("central Jacobi κ=μ=0 q=2 (exact; SG-like)",
                        {"kappa": 0.0, "mu": 0.0, "q": 2}),
                       ("central Jacobi κ=μ=12 q=6 (exact)", {"kappa": 12.0, "mu": 12.0, "q": 6}),
-                      ("central Jacobi κ=μ=4 q=10 (exact)†", {"kappa": 4.0, "mu": 4.0, "q": 10})):
+                      (f"central Jacobi κ=μ={TUNED[order][0]:g} q={TUNED[order][1]} (exact)†",
+                       {"kappa": TUNED[order][0], "mu": TUNED[order][0], "q": TUNED[order][1]})):
         d = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact", **kw)
         out.append(Method(label, f"T={d.T:g} s", d.cutoff,
                           lambda x, f=d.filter: f.apply(x, edges="shrink")))
+    k_t, q_t = TUNED[order]
+    for kw in ({"kappa": 2.0, "mu": 2.0, "q": 2}, {"kappa": k_t, "mu": k_t, "q": q_t}):
+        d = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact", **kw)
+        out.append(Method(f"central Jacobi κ=μ={kw['kappa']:g} q={kw['q']} (exact), "
+                          "uniform-weight edges‡", f"T={d.T:g} s", d.cutoff,
+                          uniform_edges(d.filter)))
     best = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact",
                   minimize="noise_l2", kappas=(0.0, 0.5, 1.0, 2.0, 4.0), qs=(0, 1, 2, 3))
     dd = best.design

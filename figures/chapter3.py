@@ -125,10 +125,12 @@ def fig3_1(s: Settings, out: Path) -> Path:
 
 
 def fig3_2(s: Settings, out: Path) -> Path:
-    from jacobidiff import bode_plot
+    from jacobidiff import CausalJacobi, bode_plot
+    from jacobidiff.continuous import continuous_response
 
     f = np.geomspace(0.1, FS / 2, s.points)
-    fig, _ = bode_plot(causal_filters(), f, log_frequency=True,
+    cont = continuous_response(CausalJacobi(order=2, kappa=2.0, mu=2.0, q=1, T=0.054), f)
+    fig, _ = bode_plot([*causal_filters(), cont], f, log_frequency=True,
                        title="Fig. 3.2 — Bode plots of the causal second-order differentiators")
     return _save(fig, out / "fig3_2_causal_bode.png", s)
 
@@ -195,10 +197,12 @@ def fig3_4(s: Settings, out: Path) -> Path:
 
 
 def fig3_5_6(s: Settings, out: Path) -> list[Path]:
-    from jacobidiff import bode_plot
+    from jacobidiff import CentralJacobi, bode_plot
+    from jacobidiff.continuous import continuous_response
 
     f = np.geomspace(0.1, FS / 2, s.points)
-    fig, _ = bode_plot(central_filters(), f, log_frequency=True, phase=False,
+    cont = continuous_response(CentralJacobi(order=2, kappa=12.0, mu=12.0, q=6, T=0.21), f)
+    fig, _ = bode_plot([*central_filters(), cont], f, log_frequency=True, phase=False,
                        title="Fig. 3.5 — magnitude, central second-order differentiators")
     p5 = _save(fig, out / "fig3_5_central_magnitude.png", s)
     import matplotlib.pyplot as plt
