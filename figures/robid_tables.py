@@ -1,4 +1,4 @@
-"""Regenerate the comparison tables of docs/robid.md (and figures/robid_table_4x.png).
+"""Regenerate the comparison tables of docs/robid.md and figures/robid_{table_4x,noisy}.png.
 
 Runs the full reproductions of :mod:`robid.reproduce` and rewrites the text between the
 ``<!-- BEGIN GENERATED -->`` / ``<!-- END GENERATED -->`` markers of ``docs/robid.md``::
@@ -129,6 +129,31 @@ def _plot(res42: dict[str, Any], res43: dict[str, Any], path: Path) -> None:
     plt.close(fig)
 
 
+def _plot_noisy(res: dict[str, Any], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    x = np.arange(len(MODEL_ROWS))
+    for ax, (label, table) in zip(axes, res["differentiators"].items(), strict=True):
+        true = [table[m]["score"] for m in MODEL_ROWS]
+        rep = [table[m]["mean_relative_std_percent"] for m in MODEL_ROWS]
+        ax.bar(x - 0.2, true, 0.4, label="true rms error %")
+        ax.bar(x + 0.2, rep, 0.4, label="reported relative std %")
+        ax.set_yscale("log")
+        ax.set_xticks(x, MODEL_ROWS, rotation=30, ha="right")
+        ax.set_title(f"30 dB noise, {res['n_seeds']} seeds: {label}")
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0].set_ylabel("error or std, %")
+    axes[0].legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
@@ -152,6 +177,7 @@ def main() -> None:
     a, b = text.index(BEGIN) + len(BEGIN), text.index(END)
     doc.write_text(text[:a] + "\n\n" + body + "\n\n" + text[b:])
     _plot(res["table-4.2"], res["table-4.3"], ROOT / "figures" / "robid_table_4x.png")
+    _plot_noisy(res["noisy-4.2-4.3"], ROOT / "figures" / "robid_noisy.png")
 
 
 if __name__ == "__main__":
