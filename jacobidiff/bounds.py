@@ -94,6 +94,13 @@ class ErrorBounds:
         """``truncation(M) + bounded_noise(delta)``: bound of the whole error."""
         return self.truncation(M) + self.bounded_noise(delta)
 
+    def discretization_error(self, design: _JacobiBase, f_max: float) -> float:
+        """Discretization error of these taps against ``design``'s continuous kernel.
+
+        See :func:`discretization_error` (normalized-amplitude units, band ``(0, f_max]``).
+        """
+        return discretization_error(design, self._filter, f_max)
+
     def bias(self, f_max: float, delay: float | None = None) -> float:
         """Worst-case bias over ``[0, f_max]`` Hz: ``max |H(w) - (j w)^n e^{-j w d}|``.
 

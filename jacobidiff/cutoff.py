@@ -115,7 +115,10 @@ def _coarse_grid(filt: Filter, debias: bool = True
     fs = filt.fs
     if isinstance(filt, FIRFilter):
         nfft = int(2 ** math.ceil(math.log2(max(4096, 16 * filt.ntaps))))
-        spec = np.fft.rfft(filt.taps, nfft)[1:]
+        if np.iscomplexobj(filt.taps):
+            spec = np.fft.fft(filt.taps, nfft)[1:nfft // 2 + 1]
+        else:
+            spec = np.fft.rfft(filt.taps, nfft)[1:]
         f = np.arange(1, nfft // 2 + 1) * fs / nfft
         return f, _shifted(filt, f, spec, debias)
     f = np.geomspace(fs * 1e-6, fs / 2, 4000)

@@ -173,3 +173,10 @@ def test_discretization_error_shrinks_with_fs() -> None:
     assert errs[0] > 3 * errs[1] > 9 * errs[2]
     exact = [discretization_error(d, d.fir(fs, rule="exact"), 30.0) for fs in (500.0, 2000.0)]
     assert exact[1] < exact[0]
+
+
+def test_error_bounds_discretization_error_method() -> None:
+    d = CausalJacobi(order=1, kappa=2.0, mu=2.0, q=1, T=0.05)
+    filt = d.fir(1000.0, rule="trapezoidal")
+    assert filt.error_bounds().discretization_error(d, 30.0) == discretization_error(d, filt,
+                                                                                     30.0)

@@ -216,3 +216,10 @@ def test_cutoff_invariances(n: int, N: int, kappa: float, q: int, fs: float,
     scaled = FIRFilter(-(10.0 ** log_gain) * filt.taps, 1000.0, n, filt.delay,
                        exactness_degree=-1)
     assert scaled.cutoff() == pytest.approx(fc, rel=1e-9)
+
+
+def test_complex_taps_are_measured_on_the_full_spectrum() -> None:
+    # a complex (analytic-signal-like) smoother: the cutoff of its positive-frequency side
+    real = CausalJacobi(order=0, kappa=2.0, mu=2.0, q=1, N=40).fir(1000.0, rule="exact")
+    cplx = FIRFilter(real.taps * (1 + 0j), 1000.0, 0, real.delay)
+    assert cplx.cutoff() == pytest.approx(real.cutoff(), rel=1e-9)
