@@ -209,6 +209,16 @@ class FrequencyResponse:
             raise ValueError(f"no grid frequency in [0, {f_max!r}] Hz")
         return float(np.max(np.abs(self.deviation(delay)[band])))
 
+    def cutoff(self, reference: float | None = None) -> float:
+        """``-3dB`` cutoff (Hz) located on this grid by linear interpolation.
+
+        ``A(0+)`` is taken as ``A`` at the first positive grid frequency unless
+        ``reference`` is given; use :meth:`jacobidiff.Filter.cutoff` for the exact value.
+        """
+        from .cutoff import cutoff
+
+        return cutoff(self, reference=reference)
+
     # --- plotting ------------------------------------------------------------------------------
     def plot(self, **kwargs: Any) -> tuple[Figure, Any]:
         """Bode plot of this response (keywords go to :func:`jacobidiff.plotting.bode_plot`).

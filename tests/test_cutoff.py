@@ -93,6 +93,9 @@ def test_cutoff_from_a_sampled_response_is_close() -> None:
     filt = CausalJacobi(order=1, kappa=2.0, mu=2.0, q=1, T=0.05).fir(1000.0, rule="exact")
     r = filt.frequency_response(np.linspace(0.0, 100.0, 2001))
     assert cutoff(r) == pytest.approx(filt.cutoff(), rel=1e-3)
+    assert r.cutoff() == cutoff(r)
+    with pytest.raises(ValueError, match="no -3 dB crossing"):
+        filt.frequency_response(np.linspace(0.0, 5.0, 50)).cutoff()
 
 
 # --- SPEC §5 qualitative facts ---------------------------------------------------------------
