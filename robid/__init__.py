@@ -1,9 +1,11 @@
 """Robot dynamic identification with pluggable differentiators.
 
->>> from robid import robots, simulate, identify      # doctest: +SKIP
->>> robot = robots.TwoR()
->>> data = simulate(robot, robot.reference_parameters, trajectory, fs=100.0)
->>> res = identify(data, robot, model="mf-power", filters=..., bank=..., lsq="ols")
+Typical use (see :func:`robid.identify.identify` for a runnable example)::
+
+    from robid import robots, simulate, identify
+    robot = robots.TwoR()
+    data = simulate(robot, robot.reference_parameters, trajectory, fs=100.0)
+    res = identify(data, robot, model="mf-power", filters=filters, bank=bank, lsq="ols")
 """
 
 from . import robots

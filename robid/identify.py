@@ -170,7 +170,9 @@ def identify(data: MeasuredData, robot: RobotModel, model: str = "mf-power", *,
     step : float, optional
         Seconds between interval starts (energy: default = interval; MF: ``n_d / fs``).
     trim : float
-        Seconds dropped at both ends (the source drops 2 s).
+        Seconds dropped at both ends (the source drops 2 s). Besides the filters' own
+        windows, the zero-phase decimation filter has start-up transients: at 100 Hz with
+        ``n_d = 10`` keep ``trim >= 2`` s.
     rule : {"simpson", "trapezoidal"}, optional
         Quadrature of the interval integrals. Defaults: Simpson for the energy model
         (its plain integrals of smooth signals), trapezoidal for MF + power (the
@@ -195,7 +197,7 @@ def identify(data: MeasuredData, robot: RobotModel, model: str = "mf-power", *,
     >>> fs = 100.0
     >>> fset = FilterSet(*(CentralJacobi(n, 2, 2, 2, T=T).fir(fs, "exact")
     ...                    for n, T in ((0, 0.16), (1, 0.24), (2, 0.28))))
-    >>> res = identify(data, robot, "energy", filters=fset, trim=1.0)
+    >>> res = identify(data, robot, "energy", filters=fset, trim=2.0)
     >>> bool(np.all(np.abs(res.errors_percent(robot.reference_parameters)) < 1.0))
     True
     """
