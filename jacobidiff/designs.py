@@ -156,9 +156,9 @@ class _JacobiBase:
         mu, kappa, order = self.mu, self.kappa, self.order
         lag = xi * n_int - (0.5 if rule == "midpoint" else 0.0)
 
-        fit = WeightedFit(fit_weights(positions, 0.5 / n_int, mu, kappa), order, degree, fs)
         realized: int | None
         if rule == "exact":
+            fit = WeightedFit(fit_weights(positions, 0.5 / n_int, mu, kappa), order, degree, fs)
             taps = fit.taps(np.array([lag]))[0]
             realized = degree
         else:
@@ -167,8 +167,12 @@ class _JacobiBase:
             else:
                 taps = scale * newton_cotes_weights(n_int, rule) * self.kernel(positions)
             realized = exactness_degree(taps, fs, order, lag, max_degree=degree + 1)
+        # Boundary estimates use uniform weights (the Legendre member of the family, as
+        # savgol_filter's "interp" edges): the kernel's own weight nearly vanishes at the
+        # window ends, where a shifted evaluation point then amplifies noise enormously.
+        edge = WeightedFit(np.ones(taps.size), order, degree, fs)
         return FIRFilter(taps, fs, order, (lag - lead) / fs, lead=lead, exactness_degree=realized,
-                         edge_fit=fit, label=label)
+                         edge_fit=edge, label=label, design=self)
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,9 @@ if TYPE_CHECKING:
 Edges = Literal["nan", "shrink", "trim"]
 EDGE_MODES: tuple[str, ...] = ("nan", "shrink", "trim")
 
+#: Largest taps x frequencies product evaluated with an explicit phasor matrix.
+_PHASOR_MATRIX_MAX = 4_000_000
+
 class EdgeFit(Protocol):
     """Boundary estimator for ``edges="shrink"``, e.g. a ``WeightedFit``.
 
@@ -151,6 +154,9 @@ class FIRFilter(Filter):
         Boundary estimator for ``edges="shrink"``; designs of this package set it.
     label : str, optional
         Name used in plots and tables.
+    design : object, optional
+        The design object the filter was realized from (``CausalJacobi``, ...), if any;
+        analyses that need the continuous kernel (e.g. the asymptotic cutoff) use it.
     """
 
     taps: NDArray[Any]
@@ -161,10 +167,11 @@ class FIRFilter(Filter):
     degree: int | None = None
     edge_fit: EdgeFit | None = None
     label: str | None = None
+    design: Any = None
 
     def __init__(self, taps: ArrayLike, fs: float, order: int, delay: float, *, lead: int = 0,
                  exactness_degree: int | None = None, edge_fit: EdgeFit | None = None,
-                 label: str | None = None) -> None:
+                 label: str | None = None, design: Any = None) -> None:
         h = np.array(taps)
         if h.ndim != 1 or h.size == 0:
             raise ValueError(f"taps must be a non-empty 1-D array, got shape {h.shape}")
@@ -189,6 +196,7 @@ class FIRFilter(Filter):
         object.__setattr__(self, "degree", exactness_degree)
         object.__setattr__(self, "edge_fit", edge_fit)
         object.__setattr__(self, "label", label)
+        object.__setattr__(self, "design", design)
 
     # --- protocol -------------------------------------------------------------------
     @property
@@ -299,17 +307,20 @@ class FIRFilter(Filter):
     def response(self, f_hz: ArrayLike) -> NDArray[np.complex128]:
         """``sum_k h_k e^{-j w (k - lead) Ts}`` with ``w = 2 pi f``; ``f_hz`` in Hz."""
         f = np.asarray(f_hz, dtype=float)
-        w = 2.0 * np.pi * f / self.fs_hz
-        k = np.arange(self.ntaps) - self.lead
-        # Horner on exp(-j w) is fast but loses accuracy for long filters: use a matrix
-        # product in blocks to keep memory bounded.
-        out = np.empty(f.shape, dtype=np.complex128)
-        flat_w, flat_out = w.ravel(), out.reshape(-1)
-        block = max(1, 2_000_000 // max(self.ntaps, 1))
-        for s in range(0, flat_w.size, block):
-            ww = flat_w[s:s + block]
-            flat_out[s:s + block] = np.exp(-1j * np.outer(ww, k)) @ self.taps
-        return out
+        w = (2.0 * np.pi / self.fs_hz) * f.ravel()
+        if self.ntaps * w.size <= _PHASOR_MATRIX_MAX:
+            phasors = np.exp(-1j * np.multiply.outer(w, np.arange(self.ntaps)))
+            h_of_w = np.einsum("fk,k->f", phasors, self.taps)
+        else:
+            # Horner's scheme in z^-1: O(ntaps * nfreq) without the phasor matrix; rounding
+            # stays near eps * ntaps * sum|h| because |z| = 1.
+            z_inv = np.exp(-1j * w)
+            h_of_w = np.full(w.shape, self.taps[-1], dtype=np.complex128)
+            for coef in self.taps[-2::-1]:
+                h_of_w *= z_inv
+                h_of_w += coef
+        h_of_w *= np.exp(1j * w * self.lead)
+        return np.asarray(h_of_w.reshape(f.shape))
 
     # --- exports --------------------------------------------------------------------
     def to_dlti(self) -> _signal.dlti:

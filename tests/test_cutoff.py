@@ -180,8 +180,12 @@ def test_asymptotic_needs_the_design() -> None:
         cutoff(d, "asymptotic")
     assert cutoff(d, "asymptotic", fs=1000.0) == pytest.approx(
         cutoff(CausalJacobi(order=1, kappa=1.0, mu=1.0, q=1, T=0.05), "asymptotic"))
+    # a realized filter carries its design, so the asymptotic cutoff is available on it
+    assert d.fir(1000.0).cutoff(definition="asymptotic") == pytest.approx(
+        cutoff(d, "asymptotic", fs=1000.0))
+    bare = FIRFilter(d.fir(1000.0).taps, fs=1000.0, order=1, delay=0.0)
     with pytest.raises(ValueError, match="carry"):
-        d.fir(1000.0).cutoff(definition="asymptotic")
+        bare.cutoff(definition="asymptotic")
 
 
 def test_bad_definitions_and_items() -> None:
