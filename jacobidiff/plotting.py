@@ -146,7 +146,7 @@ def bode_plot(items: Sequence[Filter | FrequencyResponse] | Filter | FrequencyRe
         fgrid = (np.geomspace(max(lo, hi * 1e-5), hi, 400) if log_frequency
                  else np.linspace(lo, hi, 400))
         for n in sorted({r.order for r in resp}):
-            w = 2 * math.pi * fgrid
+            w = 2 * math.pi * np.abs(fgrid)  # |j w|^n: two-sided grids (complex taps) too
             with np.errstate(divide="ignore"):
                 mag = {"dB": 20 * n * np.log10(w), "normalized": np.ones_like(w),
                        "linear": w ** n}[magnitude]

@@ -238,8 +238,11 @@ def test_bode_plot_accepts_modulating_filters() -> None:
     assert len(axes[0].get_lines()) >= 3
     plt.close(fig)
     fmf = FMF(2, 10, 0.0, 0.1).fir(2, FS)  # complex taps: two-sided response
-    # (ideal=False: jacobidiff's ideal (j w)^n curve takes log10 of w < 0)
     fig, axes = bode_plot(fmf, np.linspace(-500, 500, 301), phase=False, ideal=False)
     (line,) = axes[0].get_lines()
     assert line.get_xdata().min() < 0
+    plt.close(fig)
+    # the ideal |j w|^n reference is drawn on a two-sided grid too
+    fig, axes = bode_plot(fmf, np.linspace(-500, 500, 301), phase=False)
+    assert len(axes[0].get_lines()) == 2
     plt.close(fig)
