@@ -17,7 +17,7 @@ FS = 1000.0
 def _exact_window(M: np.ndarray, N0: np.ndarray, N1: np.ndarray, T: float = 0.1
                   ) -> tuple[np.ndarray, np.ndarray]:
     """q with analytic qdd (rich in a 0.1 s window) and tau = M qdd + N0 + N1 s exactly."""
-    n = int(round(T * FS)) + 1
+    n = round(T * FS) + 1
     s = (np.arange(n) - (n - 1)) / FS                      # 0 at the newest sample
     w = np.array([40.0, 63.0])
     q = np.column_stack([np.sin(w[0] * s + 0.3), 0.5 * np.cos(w[1] * s)])
@@ -99,7 +99,7 @@ def test_bad_input() -> None:
         SimplifiedModelEstimator(2, FS, l=[1, 10])
     with pytest.raises(ValueError, match="max_step_M"):
         SimplifiedModelEstimator(2, FS, max_step_M=-1.0)
-    with pytest.raises(ValueError, match="T=0.1005 s is not a whole number"):
+    with pytest.raises(ValueError, match=r"T=0\.1005 s is not a whole number"):
         SimplifiedModelEstimator(2, FS, T=0.1005)
     est = SimplifiedModelEstimator(2, FS)
     with pytest.raises(ValueError, match="q_window and tau_window must have shape"):
@@ -136,4 +136,4 @@ def test_full_simplified_study() -> None:
     r = ONLINE_STUDIES["online-simplified"].run(quick=False)
     assert r["nominal"]["max_error_after_1s"] < 0.02
     assert r["noise_30dB_high_gains"]["max_error_after_1s"] < 0.04
-    assert r["slower_reference"]["max_error_after_1s"] < 0.02
+    assert r["slower_reference_window_0.1s"]["max_error_after_1s"] < 0.02

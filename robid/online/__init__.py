@@ -9,12 +9,12 @@
 * :mod:`robid.online.studies` — the reproduction studies (``ONLINE_STUDIES``).
 """
 
-from .didim import DIDIMResult, didim
+from .didim import DIDIMResult, identify_didim
 from .iterative import IterativeIDIMController, causal_jacobi_filters
 from .loop import BackwardDifference, ClosedLoopRun, noise_std_for_snr, pid_gains, run_closed_loop
 from .simplified import AdaptiveController, SimplifiedEstimate, SimplifiedModelEstimator
 
 __all__ = ["AdaptiveController", "BackwardDifference", "ClosedLoopRun", "DIDIMResult",
            "IterativeIDIMController", "SimplifiedEstimate", "SimplifiedModelEstimator",
-           "causal_jacobi_filters", "didim", "noise_std_for_snr", "pid_gains",
+           "causal_jacobi_filters", "identify_didim", "noise_std_for_snr", "pid_gains",
            "run_closed_loop"]

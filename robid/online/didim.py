@@ -10,8 +10,13 @@ step is an ordinary least squares
 
     X_{k+1} = argmin_X || tau_measured - D(q_s(X_k), qd_s(X_k), qdd_s(X_k)) X ||^2.
 
-Stopping rules: the relative change of the residual norm and of ``X`` both below their
-tolerances, or ``max_iterations``. No derivative of the measured position is needed.
+Stopping rules: the relative change of ``X`` below ``step_tol`` and either the relative
+*decrease* of the residual norm below ``residual_tol`` (it stalls, or grows, at the noise
+level: the friction switching makes the simulated torque slightly non-smooth in ``X``,
+so with noise the iterates end in a small limit cycle instead of a fixed point) or the
+relative residual ``||r|| / ||tau||`` below ``residual_tol`` (exact data), or
+``max_iterations``. The returned estimate is the simulated iterate with the smallest
+torque residual. No derivative of the measured position is needed.
 """
 
 from __future__ import annotations
@@ -55,7 +60,7 @@ class DIDIMResult:
         return len(self.iterations)
 
 
-def didim(robot: RobotModel, tau_measured: ArrayLike, trajectory: Trajectory, fs: float,
+def identify_didim(robot: RobotModel, tau_measured: ArrayLike, trajectory: Trajectory, fs: float,
           controller_factory: Callable[[], Controller], X0: ArrayLike, *,
           max_iterations: int = 20, residual_tol: float = 1e-4, step_tol: float = 1e-4,
           skip: float = 0.0, substeps: int = 2) -> DIDIMResult:
@@ -79,8 +84,8 @@ def didim(robot: RobotModel, tau_measured: ArrayLike, trajectory: Trajectory, fs
     max_iterations : int
         Upper bound on Gauss–Newton steps.
     residual_tol, step_tol : float
-        Stop when ``|r_k - r_{k-1}| / r_k < residual_tol`` and
-        ``||X_{k+1} - X_k|| / ||X_{k+1}|| < step_tol``.
+        Stop when ``||X_{k+1} - X_k|| / ||X_{k+1}|| < step_tol`` and
+        (``(r_{k-1} - r_k) / r_k < residual_tol`` or ``r_k / ||tau|| < residual_tol``).
     skip : float
         Seconds discarded at the start (closed-loop transient).
     substeps : int
@@ -99,7 +104,7 @@ def didim(robot: RobotModel, tau_measured: ArrayLike, trajectory: Trajectory, fs
     if tau.ndim != 2 or tau.shape[1] != robot.n_joints:
         raise ValueError(f"tau_measured must have shape (samples, {robot.n_joints}), got "
                          f"{tau.shape}")
-    first = int(round(check.real("skip", skip, low=0.0) * fs))
+    first = round(check.real("skip", skip, low=0.0) * fs)
     if first >= n - robot.n_parameters:
         raise ValueError(f"skip={skip} s leaves too few samples of {n}")
     X = robot._params(X0).copy()
@@ -113,11 +118,19 @@ def didim(robot: RobotModel, tau_measured: ArrayLike, trajectory: Trajectory, fs
         W = np.transpose(D, (1, 0, 2)).reshape(-1, robot.n_parameters)
         r = float(np.linalg.norm(Y - sim.tau[first:].T.reshape(-1)))
         X_new = np.linalg.lstsq(W, Y, rcond=None)[0]
-        step = float(np.linalg.norm(X_new - X) / max(np.linalg.norm(X_new), 1e-300))
+        step = float(np.linalg.norm(X_new - X)) / max(float(np.linalg.norm(X_new)), 1e-300)
         its.append(DIDIMIteration(X.copy(), r, r / float(np.linalg.norm(Y)), step))
-        res_change = abs(prev_r - r) / max(r, 1e-300)
+        decrease = (prev_r - r) / max(r, 1e-300)
         X, prev_r = X_new, r
-        if step < stol and res_change < rtol:
-            return DIDIMResult(X, tuple(its), True, "residual and parameter change below "
-                               "tolerance")
-    return DIDIMResult(X, tuple(its), False, f"max_iterations={itmax} reached")
+        if step < stol and (decrease < rtol or its[-1].relative_residual < rtol):
+            if its[-1].relative_residual < rtol:
+                return DIDIMResult(X, tuple(its), True, "residual and parameter change below "
+                                   "tolerance")
+            return DIDIMResult(_best(its), tuple(its), True, "parameter change below "
+                               "tolerance, residual no longer decreasing")
+    return DIDIMResult(_best(its), tuple(its), False, f"max_iterations={itmax} reached")
+
+
+def _best(its: list[DIDIMIteration]) -> Array:
+    """The simulated iterate with the smallest torque residual."""
+    return min(its, key=lambda it: it.residual_norm).X.copy()

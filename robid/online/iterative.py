@@ -116,8 +116,8 @@ class IterativeIDIMController:
         self._eint = np.zeros(n)
         taps = [getattr(f, "ntaps", 1) for f in (self.filters.position, self.filters.velocity,
                                                   self.filters.acceleration)]
-        self._history_len = int(round(self.window * self.fs)) + max(taps)
-        self._every = int(round(self.period * self.fs))
+        self._history_len = round(self.window * self.fs) + max(taps)
+        self._every = round(self.period * self.fs)
         self._q: list[Array] = []
         self._tau: list[Array] = []
         self.records: list[IdentificationRecord] = []

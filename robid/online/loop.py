@@ -187,11 +187,11 @@ def run_closed_loop(robot: RobotModel, plant: ArrayLike | Callable[[float], Arra
     fs = check.real("fs", fs, low=0.0, low_open=True)
     duration = check.real("duration", duration, low=0.0, low_open=True)
     nsub = check.integer("substeps", substeps, low=1)
-    n = int(round(duration * fs)) + 1
+    n = round(duration * fs) + 1
     nj = robot.n_joints
     Ts = 1.0 / fs
     h = Ts / nsub
-    t = np.arange(n) * Ts
+    t = np.arange(n, dtype=float) * Ts
     rq, rqd, rqdd = trajectory.evaluate(t)
     rng = np.random.default_rng(seed)
 
@@ -204,8 +204,13 @@ def run_closed_loop(robot: RobotModel, plant: ArrayLike | Callable[[float], Arra
         return np.asarray(rng.standard_normal((n, nj)) * s)
 
     wq, wt = noise(q_noise, "q_noise"), noise(tau_noise, "tau_noise")
-    plant_fn: Callable[[float], ArrayLike] = (plant if callable(plant)
-                                              else (lambda _t, X=np.asarray(plant): X))
+    if callable(plant):
+        plant_fn: Callable[[float], ArrayLike] = plant
+    else:
+        X_const = np.asarray(plant, dtype=float)
+
+        def plant_fn(_t: float) -> ArrayLike:
+            return X_const
     q = rq[0:1].copy()
     qd = np.zeros((1, nj))
     out = {name: np.empty((n, nj)) for name in ("q", "qd", "qdd", "qm", "tau", "taum")}

@@ -111,7 +111,7 @@ def payload_experiment(duration: float = 10.0, fs: float = 1000.0, *,
 
     kp, kd, ki = pole_placement_gains(10.0)
     ctrl = NewtonEulerComputedTorque(robot, X, kp, kd, ki)
-    n = int(round(duration * fs)) + 1
+    n = round(duration * fs) + 1
     data = simulate(robot, Xp, traj, fs, n_samples=n, controller=ctrl, substeps=1)
     if snr_db is not None:
         data = data.with_noise(snr_db, seed=seed)

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -132,8 +133,10 @@ class SimplifiedModelEstimator:
         if not ls or not ks:
             raise ValueError("l and k must not be empty")
         bank = Bank(jmf_family(self.T, ls, ks))  # type: ignore[arg-type]
-        G0 = np.asarray(bank.weights(self.fs, 0, self.rule))   # (m, N+1), oldest first
-        G2 = np.asarray(bank.weights(self.fs, 2, self.rule))
+        rule: Literal["trapezoidal", "simpson"] = (
+            "simpson" if self.rule == "simpson" else "trapezoidal")
+        G0 = np.asarray(bank.weights(self.fs, 0, rule))        # (m, N+1), oldest first
+        G2 = np.asarray(bank.weights(self.fs, 2, rule))
         scale = 1.0 / np.sum(np.abs(G0), axis=1, keepdims=True)
         G0, G2 = G0 * scale, G2 * scale
         n_win = G0.shape[1]

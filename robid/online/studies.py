@@ -16,8 +16,14 @@ every result under ``"setup"``):
   initial ``M = [[1.5, 0.5], [0.5, 0.5]]``, ``N = 0``, one-step backward difference;
   reference: quintics every 1 s through random points in ``[-1, 1]`` rad; ``ZZ1R`` 3.5 ->
   5 at 2 s -> 4 at 5 s; the 30 dB case with ``w = 20`` rad/s gains and the estimator's
-  excitation gate; slower (amplitude / 10, window 0.2 s) and faster (amplitude x 10,
-  window 0.05 s) references.
+  excitation gate; slower (amplitude / 10: velocity and acceleration / 10; window 0.1 s
+  and the source's doubled 0.2 s) and faster (amplitude x 10; window 0.05 s and 0.1 s)
+  references.
+* ``payload-4r`` (§2.3.3): the 4R of :func:`robid.robots.serial.four_r` carrying the
+  payload ``Delta X`` of the source, computed-torque PID knowing only the robot, 10 s at
+  1 kHz, 30 dB on ``q`` and ``tau`` over noise seeds; MF + power (1 s intervals every
+  0.1 s, JMF + SMF ``l = 10..20``) and IDIM-OLS, with the source's filters (2.5 Hz on
+  ``q``, 10 Hz on ``tau``) and with matched 10 Hz filters.
 * ``didim`` (§1.4): 2R at 100 Hz, computed-torque PID with a nominal model ``0.8 X``,
   30 dB (amplitude SNR) on ``q`` and ``tau``; DIDIM from ``0.5 X`` vs IDIM-OLS with the
   forward-backward Butterworth + central difference of the offline studies.
@@ -73,7 +79,7 @@ def iterative_run(duration: float, jump: bool) -> tuple[ClosedLoopRun, Any]:
 def _iterative_summary(run: ClosedLoopRun, ctrl: Any) -> dict[str, Any]:
     recs = []
     for r in ctrl.records:
-        Xt = run.plant_parameters[min(int(round(r.t_last * FS)), run.t.size - 1)]
+        Xt = run.plant_parameters[min(round(r.t_last * FS), run.t.size - 1)]
         recs.append({"t": r.t, "window": [r.t_first, r.t_last], "accepted": r.accepted,
                      "estimate": [float(v) for v in r.estimate],
                      "error_percent": _percent(r.estimate, Xt), "cond": r.cond})
@@ -183,10 +189,12 @@ def _simplified(quick: bool) -> dict[str, Any]:
     run, ctrl = simplified_run(dur, jumps=False, w=(20.0, 20.0), snr_db=30.0)
     out["noise_30dB_high_gains"] = simplified_summary(run, ctrl)
     if not quick:
-        run, ctrl = simplified_run(dur, jumps=False, amplitude=0.1, window=0.2)
-        out["slower_reference"] = simplified_summary(run, ctrl)
-        run, ctrl = simplified_run(dur, jumps=False, amplitude=10.0, window=0.05)
-        out["faster_reference"] = simplified_summary(run, ctrl)
+        for amp, win, key in ((0.1, 0.1, "slower_reference_window_0.1s"),
+                              (0.1, 0.2, "slower_reference_window_0.2s"),
+                              (10.0, 0.05, "faster_reference_window_0.05s"),
+                              (10.0, 0.1, "faster_reference_window_0.1s")):
+            run, ctrl = simplified_run(dur, jumps=False, amplitude=amp, window=win)
+            out[key] = simplified_summary(run, ctrl)
     return out
 
 
@@ -196,9 +204,10 @@ def _render_simplified(res: dict[str, Any]) -> str:
     for k, v in res.items():
         if isinstance(v, dict):
             rt = ", ".join("-" if x is None else f"{x:.2f} s" for x in v["M11_reaction_time_s"])
-            lines.append(f"  {k:24s} max|e| after 1 s {v['max_error_after_1s']:.4f} rad; "
-                         f"M11 median rel. error {100 * v['M11_median_relative_error_after_1s']:.1f}"
-                         f" %" + (f"; M11 within 5 % after {rt}" if rt else ""))
+            med = 100 * v["M11_median_relative_error_after_1s"]
+            lines.append(f"  {k:30s} max|e| after 1 s {v['max_error_after_1s']:.4f} rad; "
+                         f"M11 median rel. error {med:.1f} %"
+                         + (f"; M11 within 5 % after {rt}" if rt else ""))
     return "\n".join(lines)
 
 
@@ -211,7 +220,7 @@ def didim_experiment(quick: bool, seed: int = 5) -> dict[str, Any]:
     from ..identify import identify
     from ..reproduce import butterworth_filters
     from ..simulate import ComputedTorquePID, simulate
-    from .didim import didim
+    from .didim import identify_didim
 
     robot = TwoR()
     X = robot.reference_parameters
@@ -225,7 +234,7 @@ def didim_experiment(quick: bool, seed: int = 5) -> dict[str, Any]:
 
     data = simulate(robot, X, traj, fs=100.0, controller=factory())
     noisy = data.with_noise(30.0, seed=np.random.default_rng(seed))
-    res = didim(robot, noisy.tau, traj, 100.0, factory, 0.5 * X)
+    res = identify_didim(robot, noisy.tau, traj, 100.0, factory, 0.5 * X)
     idim = identify(noisy, robot, "idim", filters=butterworth_filters(), trim=2.0)
     return {"parameters": list(PARAMS), "true": [float(v) for v in X],
             "didim": [float(v) for v in res.estimates],
@@ -252,7 +261,55 @@ def _render_didim(res: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+# --------------------------------------------------------------------------------------
+# §2.3.3 payload on the 4R
+
+
+def _payload(quick: bool) -> dict[str, Any]:
+    from .payload import PAYLOAD_DELTA, SOURCE_2_5, identify_payload, payload_experiment
+
+    dur = 4.0 if quick else 10.0
+    robot, X, clean = payload_experiment(dur, snr_db=None)
+    names = [f"d{p}" for p in ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M")]
+    seeds = (0,) if quick else (0, 1, 2, 3)
+    cases: dict[str, Any] = {}
+    for label, qc, tc in (("source filters (q 2.5 Hz, tau 10 Hz)", 2.5, 10.0),
+                          ("matched filters (q and tau 10 Hz)", 10.0, 10.0)):
+        for model, row in (("mf-power", "MF + power"), ("idim", "IDIM-OLS")):
+            est = np.array([identify_payload(clean.with_noise(30.0, seed=sd), robot, X, model,
+                                             q_cutoff=qc, tau_cutoff=tc).estimates
+                            for sd in seeds])
+            mean = est.mean(axis=0)
+            cases[f"{row}, {label}"] = {
+                "estimate_mean": [float(v) for v in mean],
+                "max_abs_error": float(np.max(np.abs(mean - PAYLOAD_DELTA))),
+                "spread_std": [float(v) for v in est.std(axis=0)]}
+    src = {k: {"estimate": v, "max_abs_error": float(np.max(np.abs(np.array(v)
+                                                                       - PAYLOAD_DELTA)))}
+           for k, v in SOURCE_2_5.items()}
+    return {"parameters": names, "true": [float(v) for v in PAYLOAD_DELTA], "cases": cases,
+            "source": src, "window_s": dur, "noise_seeds": len(seeds), "snr_db": 30.0,
+            "max_tracking_error": float(np.max(np.abs(clean.q_ref - clean.q)))}
+
+
+def _render_payload(res: dict[str, Any]) -> str:
+    lines = [f"payload: 4R, Delta X of the last link, {res['window_s']:g} s at 1 kHz, 30 dB, "
+             f"{res['noise_seeds']} noise seed(s)" + (" (quick)" if res["quick"] else ""),
+             "  " + " " * 50 + " ".join(f"{p:>6s}" for p in res["parameters"]) + "  max|err|",
+             "  " + f"{'true':50s}" + " ".join(f"{v:6.3f}" for v in res["true"])]
+    for k, v in res["cases"].items():
+        lines.append(f"  {k:50s}" + " ".join(f"{x:6.3f}" for x in v["estimate_mean"])
+                     + f"  {v['max_abs_error']:.4f}")
+    for k, v in res["source"].items():
+        lines.append(f"  {'Table 2.5 ' + k:50s}" + " ".join(f"{x:6.3f}" for x in v["estimate"])
+                     + f"  {v['max_abs_error']:.4f}")
+    return "\n".join(lines)
+
+
 ONLINE_STUDIES: dict[str, Study] = {
+    "payload-4r": Study("payload-4r", "payload of the 4R (Table 2.4) by MF + power and "
+                        "IDIM-OLS with known robot parameters, 30 dB (Table 2.5)", _payload,
+                        _render_payload),
     "online-iterative": Study("online-iterative", "IDIM with iterative learning and "
                               "computed-torque PID, causal Jacobi (§3.4)", _iterative,
                               _render_iterative),

@@ -283,11 +283,11 @@ class SerialChain(RobotModel):
         tau = np.empty((s, n))
         for j in range(n - 1, -1, -1):
             p = Xa[10 * j:10 * j + 10]
-            I = np.array([[p[0], p[1], p[2]], [p[1], p[3], p[4]], [p[2], p[4], p[5]]])
+            Ij = np.array([[p[0], p[1], p[2]], [p[1], p[3], p[4]], [p[2], p[4], p[5]]])
             MS, M = p[6:9], p[9]
             w, wd, vd = W[j], WD[j], VD[j]
             Fj = M * vd + np.cross(wd, MS) + np.cross(w, np.cross(w, MS))
-            Nj = wd @ I.T + np.cross(w, w @ I.T) + np.cross(MS, vd)
+            Nj = wd @ Ij.T + np.cross(w, w @ Ij.T) + np.cross(MS, vd)
             if j < n - 1:
                 R, P = Rs[j + 1], Ps[j + 1]
                 fr = np.einsum("sij,sj->si", R, f)
