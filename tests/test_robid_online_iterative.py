@@ -63,6 +63,8 @@ def test_bad_input() -> None:
         IterativeIDIMController(robot, np.zeros(8), 1, 1, 1, f, period=0.0)
     with pytest.raises(ValueError, match="lsq"):
         IterativeIDIMController(robot, np.zeros(8), 1, 1, 1, f, lsq="lsmr")
+    with pytest.raises(ValueError, match="min_speed"):
+        IterativeIDIMController(robot, np.zeros(8), 1, 1, 1, f, min_speed=-1.0)
     with pytest.raises(ValueError, match="X must have shape"):
         IterativeIDIMController(robot, np.zeros(3), 1, 1, 1, f)
 

@@ -113,20 +113,33 @@ def test_adaptive_control_noise_free_and_inertia_jumps() -> None:
     assert s["M11_median_relative_error_after_1s"] < 0.05
     run, ctrl = simplified_run(6.0)
     s = simplified_summary(run, ctrl, (2.0, 5.0))
-    # M follows each ZZ1R change "within about 0.5 s" (measured 0.72 s and 0.52 s)
+    # M follows each ZZ1R change "within about 0.5 s" (measured 0.67 s and 0.46 s)
     assert all(r is not None and r < 0.8 for r in s["M11_reaction_time_s"])
-    # source: < 0.02 rad; measured 0.0208 rad (the transient right after the 2 s jump)
-    assert s["max_error_after_1s"] < 0.022
+    assert s["max_error_after_1s"] < 0.02                  # source: < 0.02 rad
 
 
 def test_adaptive_control_30db_high_gains() -> None:
     run, ctrl = simplified_run(4.0, jumps=False, w=(20.0, 20.0), snr_db=30.0)
     s = simplified_summary(run, ctrl)
     assert s["max_error_after_1s"] < 0.04                  # source: < 0.04 rad
+    # M is NOT identifiable at 30 dB with this estimator: the excitation gate keeps M0
+    _, Mh, _ = ctrl.history()
+    np.testing.assert_array_equal(Mh[-1], [[1.5, 0.5], [0.5, 0.5]])
     # the position noise really is at 30 dB (amplitude SNR, calibrated on the reference)
     from robid.simulate import snr
 
     assert np.allclose(snr(run.q_ref, run.q_meas - run.q), 30.0, atol=0.3)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("trajectory_seed", [2, 3, 4])
+def test_targets_hold_for_other_references(trajectory_seed: int) -> None:
+    run, ctrl = simplified_run(6.0, jumps=False, trajectory_seed=trajectory_seed)
+    assert simplified_summary(run, ctrl)["max_error_after_1s"] < 0.02
+    run, ctrl = simplified_run(6.0, trajectory_seed=trajectory_seed)
+    s = simplified_summary(run, ctrl, (2.0, 5.0))
+    assert s["max_error_after_1s"] < 0.02
+    assert all(r is not None and r < 0.8 for r in s["M11_reaction_time_s"])
 
 
 @pytest.mark.slow

@@ -29,7 +29,8 @@ from numpy.typing import ArrayLike
 
 from jacobidiff import _validation as check
 
-from ..models.processing import FilterSet
+from ..models.processing import FilterSet, estimate_states
+from ..models.system import LinearSystem
 from ..robots.base import RobotModel
 from .loop import Array, BackwardDifference, MeasuredRun
 
@@ -84,6 +85,19 @@ class IterativeIDIMController:
         Backward difference of the velocity feedback (2 in §3.4).
     lsq : {"ols", "wls"}
         Least-squares method.
+    exclude_updates : bool
+        Drop the rows whose estimates see a previous parameter update (ours): the torque,
+        hence the acceleration, jumps when ``X_hat`` changes, and every filter window
+        covering that instant is wrong (for the 0.9 s acceleration window by up to
+        several rad/s^2). The estimated instants ``[t_u - max d, t_u + max(T - d)]``
+        around each update ``t_u`` are removed (``d``, ``T``: delay and window of each
+        filter). ``False`` is the source's procedure.
+    min_speed : float
+        Drop the samples where some joint's estimated speed is below this (rad/s; ours,
+        a usual IDIM data selection): near a stop the Coulomb friction switches sign
+        from sample to sample (stick-slip chattering of the simulated robot), the
+        acceleration alternates by ``+-2 Fs / M`` and no low-pass estimate can follow.
+        ``0`` keeps every sample (the source's procedure).
     reject_non_physical : bool
         Keep the previous estimate when the new one gives an inertia matrix that is not
         positive definite on a grid of configurations (a safeguard of ours: such a model
@@ -100,12 +114,15 @@ class IterativeIDIMController:
     window: float = 4.5
     velocity_steps: int = 2
     lsq: str = "ols"
+    exclude_updates: bool = True
+    min_speed: float = 0.0
     reject_non_physical: bool = True
 
     def __post_init__(self) -> None:
         n = self.robot.n_joints
         self.fs = float(self.filters.fs)
         self.period = check.real("period", self.period, low=0.0, low_open=True)
+        self.min_speed = check.real("min_speed", self.min_speed, low=0.0)
         self.window = check.real("window", self.window, low=0.0, low_open=True)
         check.choice("lsq", self.lsq, ("ols", "wls"))
         self.X_hat = self.robot._params(self.X0).copy()
@@ -150,7 +167,22 @@ class IterativeIDIMController:
         q = np.asarray(self._q[-m:])
         tau = np.asarray(self._tau[-m:])
         tt = t - (np.arange(m)[::-1] + 1) / self.fs       # samples k-m .. k-1
-        sys_ = idim_system(MeasuredRun(tt, q, tau), self.robot, self.filters, decimation=1)
+        data = MeasuredRun(tt, q, tau)
+        sys_ = idim_system(data, self.robot, self.filters, decimation=1)
+        st = estimate_states(data, self.filters, acceleration=True)
+        keep_s = np.all(np.abs(st.qd) >= self.min_speed, axis=1)
+        if self.exclude_updates:
+            before, after = self._transient_span()
+            for r in self.records:
+                if r.accepted:
+                    keep_s &= ~((st.t >= r.t - before) & (st.t <= r.t + after))
+        keep = np.tile(keep_s, self.robot.n_joints)
+        if keep.size != sys_.Y.size:  # pragma: no cover - idim_system keeps every sample
+            raise RuntimeError("row layout of idim_system changed")
+        if not np.all(keep):
+            sys_ = LinearSystem(W=sys_.W[keep], Y=sys_.Y[keep], names=sys_.names,
+                                units=sys_.units, row_groups=sys_.row_groups[keep],
+                                t=sys_.t[keep], model=sys_.model)
         res = sys_.solve(self.lsq)
         X_new = np.asarray(res.estimates, dtype=float).copy()
         accepted = not self.reject_non_physical or _positive_definite(self.robot, X_new)
@@ -159,6 +191,14 @@ class IterativeIDIMController:
         self.records.append(IdentificationRecord(t, float(sys_.t.min()), float(sys_.t.max()),
                                                  X_new, res.n_equations, float(res.cond),
                                                  accepted))
+
+    def _transient_span(self) -> tuple[float, float]:
+        fl = [f for f in (self.filters.position, self.filters.velocity,
+                          self.filters.acceleration, self.filters.torque_filter)
+              if f is not None]
+        windows = [(getattr(f, "ntaps", 1) - 1) / self.fs for f in fl]
+        delays = [float(f.delay) for f in fl]
+        return max(delays), max(T - d for T, d in zip(windows, delays, strict=True))
 
     def history(self) -> tuple[Array, Array]:
         """``(t, X_hat)`` used at every sample."""

@@ -12,7 +12,9 @@ every result under ``"setup"``):
   quintics every 4 s through random points in ``[-3, 3]`` rad (slow enough for the 0.9 s
   acceleration window). Full: 15 s unchanged, then 18 s with ``ZZ1R -> 8`` at 9 s.
 * ``online-simplified`` (chapter 5): 2R, 1 kHz, estimator on 0.1 s, JMF (5.9)
-  ``l = 10..30``, ``k = 0, 1``, 100 Hz adaptation, bounded steps 0.02 kg m^2 / 0.5 N m,
+  ``l = 10..30``, ``k = 0, 1``, 100 Hz adaptation, bounded steps 0.02 kg m^2 / 0.25 N m
+  per update (ours, chosen over 4 reference seeds: larger bounds adapt faster but
+  sometimes lose tracking),
   initial ``M = [[1.5, 0.5], [0.5, 0.5]]``, ``N = 0``, one-step backward difference;
   reference: quintics every 1 s through random points in ``[-1, 1]`` rad; ``ZZ1R`` 3.5 ->
   5 at 2 s -> 4 at 5 s; the 30 dB case with ``w = 20`` rad/s gains and the estimator's
@@ -42,6 +44,9 @@ from .loop import ClosedLoopRun, noise_std_for_snr, pid_gains, run_closed_loop
 from .simplified import AdaptiveController, SimplifiedModelEstimator, true_simplified_terms
 
 FS = 1000.0
+#: Bounds of the simplified-model update step per 10 ms update (ours; the source gives none).
+MAX_STEP_M = 0.02
+MAX_STEP_N = 0.25
 PARAMS = ("ZZ1R", "ZZ2", "LMX2", "LMY2", "Fv1", "Fs1", "Fv2", "Fs2")
 
 
@@ -123,14 +128,15 @@ def _render_iterative(res: dict[str, Any]) -> str:
 
 def simplified_run(duration: float, *, jumps: bool = True, amplitude: float = 1.0,
                    window: float = 0.1, w: tuple[float, float] = (1.0, 10.0),
-                   snr_db: float | None = None, seed: int = 3
+                   snr_db: float | None = None, seed: int = 3, trajectory_seed: int = 1,
+                   max_step_M: float = MAX_STEP_M, max_step_N: float = MAX_STEP_N
                    ) -> tuple[ClosedLoopRun, AdaptiveController]:
     """One run of the adaptive controller with the real-time simplified-model estimator."""
     robot = TwoR()
     X = robot.reference_parameters
     n_moves = int(duration) + 1
     traj = QuinticViaPoints.random(n_moves + 1, 2, duration=float(n_moves), low=-amplitude,
-                                   high=amplitude, seed=1)
+                                   high=amplitude, seed=trajectory_seed)
     kp, kd, ki = pid_gains(list(w))
 
     def plant(t: float) -> np.ndarray:
@@ -140,7 +146,7 @@ def simplified_run(duration: float, *, jumps: bool = True, amplitude: float = 1.
         return Y
 
     def controller(min_exc: float = 0.0) -> AdaptiveController:
-        est = SimplifiedModelEstimator(2, FS, window, max_step_M=0.02, max_step_N=0.5,
+        est = SimplifiedModelEstimator(2, FS, window, max_step_M=max_step_M, max_step_N=max_step_N,
                                        min_excitation=min_exc)
         return AdaptiveController(est, kp, kd, ki, M0=[[1.5, 0.5], [0.5, 0.5]],
                                   update_every=10)
