@@ -7,7 +7,9 @@
   ``M(q(t))`` with the inertia changes at 2 s and 5 s, and the 30 dB run with high gains
   (cf. Figs. 5.7-5.9);
 * ``robid_online_didim.png`` — §1.4 DIDIM: parameter errors and torque residual per
-  Gauss–Newton iteration, with the IDIM-OLS errors on the same noisy data.
+  Gauss–Newton iteration, with the IDIM-OLS errors on the same noisy data;
+* ``robid_online_payload.png`` — §2.3.3: tracking error of the 4R carrying the unknown
+  payload and the errors of the payload estimates (vs Table 2.5).
 
 Run from the repository root: ``.venv/bin/python figures/robid_online.py [--quick]``
 (``--quick``: reduced lengths, as in the default test run).
@@ -119,9 +121,42 @@ def didim_figure(quick: bool, out: Path) -> Path:
     ax2.semilogy(np.arange(1, r["iterations"] + 1), r["relative_residuals"], "o-")
     ax2.set_xlabel("Gauss-Newton iteration")
     ax2.set_ylabel("||tau - tau_sim|| / ||tau||")
-    ax2.set_title(f"DIDIM from 0.5 X ({r['reason']})", fontsize=9)
+    ax2.set_title(f"DIDIM from 0.5 X: {r['iterations']} Gauss-Newton steps")
     fig.tight_layout()
     path = out / "robid_online_didim.png"
+    fig.savefig(path, dpi=90 if quick else 120)
+    plt.close(fig)
+    return path
+
+
+def payload_figure(quick: bool, out: Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    from robid.online.payload import PAYLOAD_DELTA, SOURCE_2_5, identify_payload, payload_experiment
+
+    robot, X, clean = payload_experiment(4.0 if quick else 10.0, snr_db=None)
+    noisy = clean.with_noise(30.0, seed=0)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [1, 2]})
+    ax1.plot(clean.t, clean.q_ref - clean.q, lw=0.8)
+    ax1.set_xlabel("t (s)")
+    ax1.set_title("tracking error (rad): controller ignores the payload", fontsize=9)
+    names = ["XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"]
+    x = np.arange(10)
+    rows = [("IDIM-OLS, 10 Hz", identify_payload(noisy, robot, X, "idim", q_cutoff=10.0)),
+            ("MF + power, 10 Hz", identify_payload(noisy, robot, X, "mf-power", q_cutoff=10.0)),
+            ("IDIM-OLS, source filters", identify_payload(noisy, robot, X, "idim"))]
+    width = 0.2
+    for i, (label, res) in enumerate(rows):
+        ax2.bar(x + (i - 1.5) * width, res.estimates - PAYLOAD_DELTA, width, label=label)
+    ax2.bar(x + 1.5 * width, np.array(SOURCE_2_5["IDIM-OLS"]) - PAYLOAD_DELTA, width,
+            label="Table 2.5 IDIM-OLS", color="0.6")
+    ax2.axhline(0, color="k", lw=0.6)
+    ax2.set_xticks(x, [f"d{n}" for n in names])
+    ax2.set_ylabel("estimate - true (SI)")
+    ax2.legend(fontsize=8)
+    ax2.set_title("payload of the 4R at 30 dB (one noise seed)", fontsize=9)
+    fig.tight_layout()
+    path = out / "robid_online_payload.png"
     fig.savefig(path, dpi=90 if quick else 120)
     plt.close(fig)
     return path
@@ -140,7 +175,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     for p in (iterative_figure(args.quick, out), simplified_figure(args.quick, out),
-              didim_figure(args.quick, out)):
+              didim_figure(args.quick, out), payload_figure(args.quick, out)):
         print(p)
     return 0
 

@@ -22,7 +22,7 @@ def test_quick_online_figures(tmp_path: Path, capsys: pytest.CaptureFixture[str]
     assert mod.main(["--quick", "--out", str(tmp_path)]) == 0
     names = [Path(line).name for line in capsys.readouterr().out.splitlines()]
     assert names == ["robid_online_iterative.png", "robid_online_simplified.png",
-                     "robid_online_didim.png"]
+                     "robid_online_didim.png", "robid_online_payload.png"]
     for n in names:
         p = tmp_path / n
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
