@@ -78,3 +78,19 @@ def test_abrupt_inertia_change_is_tracked_within_one_window() -> None:
     assert abs(rec[15.0].estimate[0] - 8.0) / 8.0 < 0.05
     assert abs(rec[18.0].estimate[0] - 8.0) / 8.0 < 0.05
     assert run.max_tracking_error(15.0) < 0.02
+
+
+def test_online_studies_registry_and_json() -> None:
+    import json
+
+    from robid.online.studies import ONLINE_STUDIES
+    from robid.reproduce import Study
+
+    assert set(ONLINE_STUDIES) == {"online-iterative", "online-simplified", "payload-4r",
+                                   "didim"}
+    assert all(isinstance(s, Study) and s.name == n for n, s in ONLINE_STUDIES.items())
+    r = ONLINE_STUDIES["online-iterative"].run(quick=True)
+    assert r["quick"] and r["study"] == "online-iterative"
+    json.dumps(r, allow_nan=False)
+    text = ONLINE_STUDIES["online-iterative"].render(r)
+    assert "max |e| after 6 s" in text and "ZZ1R" in text

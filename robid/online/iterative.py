@@ -93,10 +93,10 @@ class IterativeIDIMController:
         around each update ``t_u`` are removed (``d``, ``T``: delay and window of each
         filter). ``False`` is the source's procedure.
     min_speed : float
-        Drop the samples where some joint's estimated speed is below this (rad/s; ours,
-        a usual IDIM data selection): near a stop the Coulomb friction switches sign
-        from sample to sample (stick-slip chattering of the simulated robot), the
-        acceleration alternates by ``+-2 Fs / M`` and no low-pass estimate can follow.
+        Drop the equation of joint ``j`` at the samples where its estimated speed is
+        below this (rad/s; ours, a usual IDIM data selection): near a stop the Coulomb
+        friction switches sign from sample to sample (stick-slip chattering of the
+        simulated robot) and ``Fs_j sign(qd_j)`` with the estimated velocity is wrong.
         ``0`` keeps every sample (the source's procedure).
     reject_non_physical : bool
         Keep the previous estimate when the new one gives an inertia matrix that is not
@@ -170,13 +170,14 @@ class IterativeIDIMController:
         data = MeasuredRun(tt, q, tau)
         sys_ = idim_system(data, self.robot, self.filters, decimation=1)
         st = estimate_states(data, self.filters, acceleration=True)
-        keep_s = np.all(np.abs(st.qd) >= self.min_speed, axis=1)
+        keep_j = np.abs(st.qd) >= self.min_speed                 # (samples, joints)
+        keep_s = np.ones(st.t.size, dtype=bool)
         if self.exclude_updates:
             before, after = self._transient_span()
             for r in self.records:
                 if r.accepted:
                     keep_s &= ~((st.t >= r.t - before) & (st.t <= r.t + after))
-        keep = np.tile(keep_s, self.robot.n_joints)
+        keep = (keep_j & keep_s[:, None]).T.reshape(-1)         # rows joint by joint
         if keep.size != sys_.Y.size:  # pragma: no cover - idim_system keeps every sample
             raise RuntimeError("row layout of idim_system changed")
         if not np.all(keep):
