@@ -150,3 +150,24 @@ def test_full_simplified_study() -> None:
     assert r["nominal"]["max_error_after_1s"] < 0.02
     assert r["noise_30dB_high_gains"]["max_error_after_1s"] < 0.04
     assert r["slower_reference_window_0.1s"]["max_error_after_1s"] < 0.02
+
+
+@pytest.mark.parametrize("n", [1, 3])
+def test_other_joint_counts(n: int) -> None:
+    """The symmetric-M bookkeeping for any n: exact recovery on synthetic data."""
+    rng = np.random.default_rng(n)
+    A = rng.uniform(-0.3, 0.3, (n, n))
+    M = A @ A.T + np.eye(n)
+    N0, N1 = rng.uniform(-1, 1, n), rng.uniform(-2, 2, n)
+    est = SimplifiedModelEstimator(n, FS, rule="simpson")
+    assert est.n_parameters == n * (n + 1) // 2 + 2 * n
+    m = est.n_window
+    s = (np.arange(m) - (m - 1)) / FS
+    w = 30.0 + 17.0 * np.arange(n)
+    q = np.sin(np.outer(s, w) + np.arange(n))
+    qdd = -(w**2) * q
+    tau = qdd @ M.T + N0 + np.outer(s, N1)
+    e, ok = est.solve(q, tau)
+    assert ok
+    np.testing.assert_allclose(e.M, M, rtol=1e-3, atol=1e-4)
+    np.testing.assert_allclose(e.N0, N0, atol=5e-3)

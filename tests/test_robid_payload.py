@@ -75,3 +75,18 @@ def test_full_payload_study() -> None:
     # matched filters: both models better than every column of Table 2.5 (max 0.0199)
     assert cases["IDIM-OLS, matched filters (q and tau 10 Hz)"]["max_abs_error"] < 0.02
     assert cases["MF + power, matched filters (q and tau 10 Hz)"]["max_abs_error"] < 0.02
+
+
+def test_loaded_robot_stays_positive_definite() -> None:
+    """The source's Delta X inertia tensor is indefinite (eigenvalue -0.115), but the
+    loaded 4R's joint-space inertia stays positive definite, so the simulation is sound."""
+    from robid.robots.serial import four_r
+
+    d = PAYLOAD_DELTA
+    I = np.array([[d[0], d[1], d[2]], [d[1], d[3], d[4]], [d[2], d[4], d[5]]])  # noqa: E741
+    assert np.linalg.eigvalsh(I)[0] < -0.1
+    robot = four_r()
+    X = robot.reference_parameters
+    X[robot.link_columns(4)] += PAYLOAD_DELTA
+    q = np.random.default_rng(0).uniform(-np.pi, np.pi, (500, 4))
+    assert np.linalg.eigvalsh(robot.inertia_matrix(X, q)).min() > 0.01

@@ -132,3 +132,12 @@ def test_scalar_fast_path_equals_batched_path() -> None:
     a = np.vstack([robot.acceleration(X, q[i:i + 1], qd[i:i + 1], qdd[i:i + 1])
                    for i in range(3)])
     np.testing.assert_allclose(a, robot.acceleration(X, q, qd, qdd), rtol=1e-9, atol=1e-10)
+
+
+@settings(max_examples=30, deadline=None)
+@given(q=st.lists(st.floats(-np.pi, np.pi), min_size=4, max_size=4))
+def test_four_r_inertia_is_symmetric_positive_definite(q: list[float]) -> None:
+    robot = four_r()
+    M = robot.inertia_matrix(robot.reference_parameters, np.array([q]))[0]
+    np.testing.assert_allclose(M, M.T, atol=1e-12)
+    assert np.all(np.linalg.eigvalsh(M) > 0)
