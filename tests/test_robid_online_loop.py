@@ -79,3 +79,12 @@ def test_open_loop_motion_matches_the_analytic_solution_and_plant_changes() -> N
     assert np.std(run3.tau_meas - run3.tau) == pytest.approx(0.1, rel=0.3)
     with pytest.raises(ValueError, match="q_noise"):
         run_closed_loop(robot, X, _Hold(1.0), traj, 100.0, 1.0, q_noise=[-1.0])
+
+
+def test_docstring_examples() -> None:
+    import doctest
+    import importlib
+
+    for name in ("robid.online.loop", "robid.online.simplified", "robid.robots.serial"):
+        result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
+        assert result.failed == 0 and result.attempted > 0, name

@@ -247,6 +247,12 @@ def pid_gains(w: ArrayLike, xi: float = 0.8, T: float = 30.0) -> tuple[Array, Ar
 
     ``w = [1, 10]`` gives the source's ``Kp = [49, 580]``, ``Kd = [31.6, 46]``,
     ``Ki = [30, 3000]``; ``w = [20, 20]`` the high gains of §5.4.3 (``1360, 62, 12000``).
+
+    Examples
+    --------
+    >>> kp, kd, ki = pid_gains([1.0, 10.0])
+    >>> kp.tolist(), kd.tolist(), ki.tolist()
+    ([49.0, 580.0], [31.6, 46.0], [30.0, 3000.0])
     """
     from ..simulate import pole_placement_gains
 

@@ -100,9 +100,31 @@ class SimplifiedModelEstimator:
 
     Notes
     -----
-    Call :meth:`update` with the newest ``N + 1`` samples of ``q`` and ``tau`` (oldest
-    first). The weight of the newest torque sample is exactly zero (``g(t) = 0``), so
-    the torque being computed at the current sample is not needed.
+    Call :meth:`step` (bounded) or :meth:`solve` (plain least squares) with the newest
+    ``N + 1`` samples of ``q`` and ``tau`` (oldest first). The weight of the newest
+    torque sample is exactly zero (``g(t) = 0``), so the torque being computed at the
+    current sample is not needed.
+
+    References
+    ----------
+    Q. Guo, *Online identification and control of robots using algebraic
+    differentiators*, PhD thesis, Ecole Centrale de Lille, 2015, §5.3.
+
+    Examples
+    --------
+    Exact data ``tau = M qdd + N0`` on one window; only ``q`` and ``tau`` are used:
+
+    >>> import numpy as np
+    >>> est = SimplifiedModelEstimator(2, fs=1000.0, T=0.1)
+    >>> est.n_functions, est.n_window, est.n_parameters
+    (42, 101, 7)
+    >>> s = (np.arange(101) - 100) / 1000.0
+    >>> q = np.column_stack([np.sin(40 * s), np.cos(63 * s)])
+    >>> M = np.array([[3.8, 0.18], [0.18, 0.06]])
+    >>> tau = (-np.array([40.0, 63.0]) ** 2 * q) @ M.T + [0.7, -0.2]
+    >>> e, ok = est.solve(q, tau)
+    >>> ok, np.round(e.M, 3).tolist(), np.round(e.N0, 2).tolist()
+    (True, [[3.8, 0.18], [0.18, 0.06]], [0.7, -0.2])
     """
 
     n_joints: int

@@ -105,6 +105,26 @@ class SerialChain(RobotModel):
     Parameter order: link 1's ten inertial parameters, link 2's, ..., then per joint
     ``Ia`` (if ``armature``), then ``Fv1, Fs1, Fv2, Fs2, ...`` (if ``friction``). Names are
     suffixed with the joint number, e.g. ``"ZZ2"``, ``"Fv1"``.
+
+    References
+    ----------
+    W. Khalil and E. Dombre, *Modeling, identification and control of robots*, Hermes
+    Penton, 2002 (modified DH frames, Newton–Euler linear in the standard parameters).
+
+    Examples
+    --------
+    The planar 2R (vertical joint axes) gives the closed-form model's torques:
+
+    >>> import numpy as np
+    >>> chain = SerialChain([DHRow(), DHRow(d=0.5)])
+    >>> chain.n_parameters, chain.parameter_names[10:13]
+    (24, ('XX2', 'XY2', 'XZ2'))
+    >>> X = np.zeros(24); X[5], X[15], X[16], X[19] = 1.0, 0.2, 0.3, 2.0
+    >>> from robid.robots import TwoR
+    >>> Xb = [1.0 + 2.0 * 0.5**2, 0.2, 0.5 * 0.3, 0.0, 0, 0, 0, 0]
+    >>> q, qd, qdd = [[0.3, -1.0]], [[0.5, 2.0]], [[1.0, -3.0]]
+    >>> bool(np.allclose(chain.torque(X, q, qd, qdd), TwoR().torque(Xb, q, qd, qdd)))
+    True
     """
 
     def __init__(self, table: Sequence[DHRow], *, gravity: ArrayLike = (0.0, 0.0, -9.81),
