@@ -44,6 +44,19 @@ from .loop import ClosedLoopRun, noise_std_for_snr, pid_gains, run_closed_loop
 from .simplified import AdaptiveController, SimplifiedModelEstimator, true_simplified_terms
 
 FS = 1000.0
+SETUP_ITERATIVE = (
+    "2R, X of SPEC errata (b), 1 kHz digital loop, computed-torque PID with A.4 gains "
+    "(w = 1 / 10 rad/s), two-step backward-difference velocity; IDIM-OLS every 3 s on the "
+    "last 4.5 s, causal Jacobi kappa=0.94 mu=0 q=1 optimal xi, T = 0.1/0.5/0.9 s, exact "
+    "taps, delays 0.0348/0.182/0.339 s; X0: ZZ1R=1, ZZ2=0.5, others 0; rows that see a "
+    "previous update dropped, non-positive-definite estimates rejected; reference: quintics "
+    "every 4 s through random points in [-3, 3] rad; full: ZZ1R -> 8 at 9 s")
+SETUP_SIMPLIFIED = (
+    "2R, 1 kHz digital loop, estimator on 0.1 s with the JMF (5.9) l=10..30 k=0,1, "
+    "100 Hz adaptation, step bounds 0.02 kg m^2 / 0.25 N m, M0=[[1.5,0.5],[0.5,0.5]], "
+    "one-step backward-difference velocity, gains w = 1 / 10 rad/s (noisy case: w = 20, "
+    "30 dB amplitude SNR on q and tau, excitation gate 3 x noise floor); reference: quintics "
+    "every 1 s through random points in [-1, 1] rad; slower: amplitude / 10; faster: x 10")
 #: Bounds of the simplified-model update step per 10 ms update (ours; the source gives none).
 MAX_STEP_M = 0.02
 MAX_STEP_N = 0.25
@@ -95,7 +108,7 @@ def _iterative_summary(run: ClosedLoopRun, ctrl: Any) -> dict[str, Any]:
 
 
 def _iterative(quick: bool) -> dict[str, Any]:
-    out: dict[str, Any] = {"setup": "see robid.online.studies", "parameters": list(PARAMS)}
+    out: dict[str, Any] = {"setup": SETUP_ITERATIVE, "parameters": list(PARAMS)}
     run, ctrl = iterative_run(9.0 if quick else 15.0, jump=False)
     out["stationary"] = _iterative_summary(run, ctrl)
     if not quick:
@@ -187,7 +200,7 @@ def simplified_summary(run: ClosedLoopRun, ctrl: AdaptiveController,
 
 def _simplified(quick: bool) -> dict[str, Any]:
     dur = 6.0 if quick else 8.0
-    out: dict[str, Any] = {"setup": "see robid.online.studies"}
+    out: dict[str, Any] = {"setup": SETUP_SIMPLIFIED}
     run, ctrl = simplified_run(dur, jumps=False)
     out["nominal"] = simplified_summary(run, ctrl)
     run, ctrl = simplified_run(dur)
