@@ -24,8 +24,6 @@ Set-ups (source §2.2.3, §2.2.4, §2.3.1, §4.1; SPEC §10 and its errata):
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
@@ -34,8 +32,10 @@ from numpy.typing import NDArray
 
 from .identify import Identification, identify
 from .models.processing import FilterSet
+from .online.studies import ONLINE_STUDIES
 from .robots import OneR, Pendulum, TwoR
 from .simulate import PD, SimulationData, add_noise, simulate
+from .study import Study
 from .trajectories import QuinticViaPoints
 
 if TYPE_CHECKING:
@@ -43,26 +43,6 @@ if TYPE_CHECKING:
 
 FS_2R = 100.0
 PARAMS_2R = ("ZZ1R", "ZZ2", "LMX2", "LMY2", "Fv1", "Fs1", "Fv2", "Fs2")
-
-
-@dataclass(frozen=True)
-class Study:
-    """A reproducible study: ``run(quick)`` returns data, ``render(result)`` a table."""
-
-    name: str
-    description: str
-    runner: Callable[[bool], dict[str, Any]]
-    renderer: Callable[[dict[str, Any]], str]
-
-    def run(self, quick: bool = False) -> dict[str, Any]:
-        """Run the study (``quick``: reduced version) and return a JSON-serialisable dict."""
-        out = self.runner(bool(quick))
-        return {"study": self.name, "description": self.description, "quick": bool(quick),
-                **out}
-
-    def render(self, result: dict[str, Any]) -> str:
-        """Readable text tables of a :meth:`run` result."""
-        return self.renderer(result)
 
 
 # --------------------------------------------------------------------------------------
@@ -568,5 +548,7 @@ STUDIES: dict[str, Study] = {
                            "bias and spread per model and differentiator", _noisy,
                            _render_noisy),
 }
+
+STUDIES.update(ONLINE_STUDIES)
 
 __all__ = ["STUDIES", "Study"]

@@ -84,7 +84,7 @@ def test_online_studies_registry_and_json() -> None:
     import json
 
     from robid.online.studies import ONLINE_STUDIES
-    from robid.reproduce import Study
+    from robid.study import Study
 
     assert set(ONLINE_STUDIES) == {"online-iterative", "online-simplified", "payload-4r",
                                    "didim"}

@@ -37,8 +37,8 @@ from typing import Any
 
 import numpy as np
 
-from ..reproduce import Study
 from ..robots import TwoR
+from ..study import Study
 from ..trajectories import QuinticViaPoints
 from .loop import ClosedLoopRun, noise_std_for_snr, pid_gains, run_closed_loop
 from .simplified import AdaptiveController, SimplifiedModelEstimator, true_simplified_terms
