@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.io
+from emps_data import emps_file
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -19,18 +20,6 @@ from robid.datasets import (
     uniform_period,
 )
 from robid.datasets.emps import DATA_DIR_ENV
-
-
-def _data(name: str) -> Path:
-    try:
-        return find_emps_file(name)
-    except FileNotFoundError as exc:
-        pytest.skip(f"EMPS benchmark data not available: {exc}")
-
-
-@pytest.fixture(scope="module")
-def run1() -> EMPSRun:
-    return load_emps(_data("DATA_EMPS.mat"))
 
 
 def _raw(path: Path) -> dict[str, np.ndarray]:
@@ -51,7 +40,7 @@ def _small(n: int = 200, pulses: bool = False) -> dict[str, np.ndarray]:
 # --- the real files --------------------------------------------------------------------------
 
 def test_real_estimation_run(run1: EMPSRun) -> None:
-    raw = _raw(_data("DATA_EMPS.mat"))
+    raw = _raw(emps_file("DATA_EMPS.mat"))
     assert run1.n_samples == 24841
     assert run1.fs == pytest.approx(1000.0, rel=1e-12)
     assert run1.gtau == pytest.approx(35.15065188)
@@ -62,7 +51,7 @@ def test_real_estimation_run(run1: EMPSRun) -> None:
 
 
 def test_real_validation_run_has_pulses() -> None:
-    run2 = load_emps(_data("DATA_EMPS_PULSES.mat"))
+    run2 = load_emps(emps_file("DATA_EMPS_PULSES.mat"))
     assert run2.pulses is not None
     assert set(np.unique(run2.pulses)) == {0.0, 5.0}
 
@@ -82,7 +71,7 @@ def test_measurement_view(run1: EMPSRun) -> None:
 
 @pytest.mark.parametrize("suffix", [".csv", ".npz"])
 def test_round_trip_other_formats(tmp_path: Path, suffix: str) -> None:
-    run2 = load_emps(_data("DATA_EMPS_PULSES.mat"))
+    run2 = load_emps(emps_file("DATA_EMPS_PULSES.mat"))
     path = tmp_path / f"run{suffix}"
     (run2.to_csv if suffix == ".csv" else run2.to_npz)(path)
     back = load_emps(path)

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
+from emps_data import emps_file
 
-from robid.datasets import EMPSRun, find_emps_file, load_emps
+from robid.datasets import EMPSRun, load_emps
 from robid.pipelines.emps import identify
 from robid.pipelines.emps_flexible import (
     MotorOnlyFilters,
@@ -19,12 +18,6 @@ from robid.pipelines.emps_flexible import (
 
 TRUE = {"ZZ1": 60.0, "ZZ2": 35.0, "Fv1": 190.0, "K12": 8.0e4, "Foff": -5.0}
 
-
-def _data(name: str) -> Path:
-    try:
-        return find_emps_file(name)
-    except FileNotFoundError as exc:
-        pytest.skip(f"EMPS benchmark data not available: {exc}")
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +90,7 @@ def test_real_runs_do_not_determine_the_flexibility() -> None:
     estimates; ``o1 = ZZ2/K12`` and ``o2 = ZZ1 ZZ2/K12`` have relative standard deviations
     of 8-9 %, and the recovered load mass differs by a factor two between the two runs.
     """
-    runs = [load_emps(_data(n)) for n in ("DATA_EMPS.mat", "DATA_EMPS_PULSES.mat")]
+    runs = [load_emps(emps_file(n)) for n in ("DATA_EMPS.mat", "DATA_EMPS_PULSES.mat")]
     rigid = identify(runs[0])
     zz2 = []
     for run in runs:

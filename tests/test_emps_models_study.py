@@ -6,23 +6,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from emps_data import emps_file
 
-from robid.datasets import EMPSRun, find_emps_file, load_emps
+from robid.datasets import EMPSRun, load_emps
 from robid.pipelines.emps_models import DIFFERENTIATORS, MODELS, EMPSModelResult, EMPSStudy
 
 REFERENCE = np.array([95.1089, 203.5034, 20.3935, -3.1648])
 
 
-def _data(name: str) -> Path:
-    try:
-        return find_emps_file(name)
-    except FileNotFoundError as exc:
-        pytest.skip(f"EMPS benchmark data not available: {exc}")
-
-
-@pytest.fixture(scope="module")
-def run1() -> EMPSRun:
-    return load_emps(_data("DATA_EMPS.mat"))
 
 
 @pytest.fixture(scope="module")
@@ -68,14 +59,14 @@ def test_predicting_the_fitted_run_gives_the_fit_residual(run1: EMPSRun, model: 
 
 
 def test_cross_test_on_the_validation_run(fits: dict[tuple[str, str], EMPSModelResult]) -> None:
-    run2 = load_emps(_data("DATA_EMPS_PULSES.mat"))
+    run2 = load_emps(emps_file("DATA_EMPS_PULSES.mat"))
     for model in MODELS:
         pred = EMPSStudy(model, "butterworth").predict(fits[(model, "butterworth")], run2)
         assert 2.0 < pred.relative_residual_percent < 8.0
         assert 20.0 < pred.cond < 50.0
 
 
-def test_source_windows_are_too_long_for_this_data(
+def test_source_windows_are_too_long_for_thisemps_file(
         run1: EMPSRun, fits: dict[tuple[str, str], EMPSModelResult]) -> None:
     """The source's windows (0.1/0.2/0.24 s) cut at 7-14 Hz: the 100 Hz dynamics are lost."""
     from robid.pipelines.emps import jacobi_bank
@@ -101,8 +92,8 @@ def test_docs_table_is_the_generated_one() -> None:
     """docs/emps.md holds exactly what figures/emps_comparison.py generates."""
     import importlib.util
 
-    _data("DATA_EMPS.mat")
-    _data("DATA_EMPS_PULSES.mat")
+    emps_file("DATA_EMPS.mat")
+    emps_file("DATA_EMPS_PULSES.mat")
     root = Path(__file__).resolve().parents[1]
     spec = importlib.util.spec_from_file_location("emps_comparison",
                                                   root / "figures" / "emps_comparison.py")

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-from robid.datasets import EMPSRun, find_emps_file, load_emps
+from robid.datasets import EMPSRun
 from robid.pipelines.emps import (
     ButterworthCentralDifference,
     EMPSIdentification,
@@ -25,21 +23,7 @@ PUBLISHED = {"estimates": [95.1089, 203.5034, 20.3935, -3.1648],
              "cond": 25.9883, "relative_residual_percent": 4.0834}
 
 
-def _data(name: str) -> Path:
-    try:
-        return find_emps_file(name)
-    except FileNotFoundError as exc:
-        pytest.skip(f"EMPS benchmark data not available: {exc}")
 
-
-@pytest.fixture(scope="module")
-def run1() -> EMPSRun:
-    return load_emps(_data("DATA_EMPS.mat"))
-
-
-@pytest.fixture(scope="module")
-def run2() -> EMPSRun:
-    return load_emps(_data("DATA_EMPS_PULSES.mat"))
 
 
 @pytest.fixture(scope="module")
@@ -149,7 +133,7 @@ def test_cross_test_on_the_validation_run(reference: EMPSIdentification, run2: E
     assert 4.0834 < ct.relative_residual_percent < 8.0
 
 
-def test_asymmetric_friction_on_real_data(run1: EMPSRun, reference: EMPSIdentification) -> None:
+def test_asymmetric_friction_on_realemps_file(run1: EMPSRun, reference: EMPSIdentification) -> None:
     robot = EMPSRigid(asymmetric=True)
     asym = identify(run1, robot=robot)
     assert asym.result.names == list(robot.parameter_names)

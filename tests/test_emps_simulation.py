@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
-from robid.datasets import EMPSRun, find_emps_file, load_emps
+from robid.datasets import EMPSRun
 from robid.pipelines.emps import identify
 from robid.pipelines.emps_simulation import (
     BenchmarkController,
@@ -15,23 +13,6 @@ from robid.pipelines.emps_simulation import (
     simulation_errors,
 )
 from robid.robots.emps import EMPSRigid
-
-
-def _data(name: str) -> Path:
-    try:
-        return find_emps_file(name)
-    except FileNotFoundError as exc:
-        pytest.skip(f"EMPS benchmark data not available: {exc}")
-
-
-@pytest.fixture(scope="module")
-def run1() -> EMPSRun:
-    return load_emps(_data("DATA_EMPS.mat"))
-
-
-@pytest.fixture(scope="module")
-def run2() -> EMPSRun:
-    return load_emps(_data("DATA_EMPS_PULSES.mat"))
 
 
 def _rel(a: np.ndarray, b: np.ndarray) -> float:
