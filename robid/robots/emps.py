@@ -17,7 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .base import Array, RobotModel
+from .base import Array
+from .one_joint import SingleAxis
 
 #: Published IDIM-OLS estimates of the benchmark (Janot, Gautier, Brunot 2019):
 #: ``M`` (kg), ``Fv`` (N s/m), ``Fc`` (N), ``OF`` (N).
@@ -25,7 +26,7 @@ PUBLISHED_PARAMETERS: dict[str, float] = {"M": 95.1089, "Fv": 203.5034, "Fc": 20
                                           "OF": -3.1648}
 
 
-class EMPSRigid(RobotModel):
+class EMPSRigid(SingleAxis):
     """Rigid EMPS model: ``M qdd + Fv qd + Fc sign(qd) + OF = F`` (N).
 
     Parameters
@@ -86,20 +87,6 @@ class EMPSRigid(RobotModel):
             raise ValueError("symmetric_equivalent applies to EMPSRigid(asymmetric=True)")
         _M, fvp, fvn, fcp, fcn = self._params(X)
         return {"Fv": 0.5 * (fvp + fvn), "Fc": 0.5 * (fcp + fcn), "OF": 0.5 * (fcp - fcn)}
-
-    def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
-        """IDIM rows ``[qdd, qd, sign(qd), 1]`` (or the asymmetric columns), ``(samples, 1, c)``."""
-        _qa, qda, qdda = self.as_states(q, qd, qdd)
-        D = self.friction_regressor(qda)
-        D[:, 0, 0] = qdda[:, 0]
-        return D
-
-    def energy_functions(self, q: ArrayLike, qd: ArrayLike) -> Array:
-        """``h = [qd^2/2, 0, ...]``: kinetic energy only (the guide is horizontal)."""
-        qa, qda = self.as_states(q, qd)
-        h = np.zeros((qa.shape[0], self.n_parameters))
-        h[:, 0] = 0.5 * qda[:, 0] ** 2
-        return h
 
     def friction_regressor(self, qd: ArrayLike) -> Array:
         """Friction and offset columns, ``(samples, 1, c)``; ``sign(0) = 0``."""

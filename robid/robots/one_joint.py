@@ -8,7 +8,29 @@ from numpy.typing import ArrayLike
 from .base import Array, RobotModel
 
 
-class OneR(RobotModel):
+class SingleAxis(RobotModel):
+    """One axis ``X[0] qdd + friction(qd) = tau``, the inertia first in ``X``.
+
+    Subclasses give :meth:`friction_regressor` with a zero first column; the IDIM rows
+    and the energy functions follow from it.
+    """
+
+    def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """Rows ``[qdd, friction columns...]``, shape ``(samples, 1, n_parameters)``."""
+        _qa, qda, qdda = self.as_states(q, qd, qdd)
+        D = self.friction_regressor(qda)
+        D[:, 0, 0] = qdda[:, 0]
+        return D
+
+    def energy_functions(self, q: ArrayLike, qd: ArrayLike) -> Array:
+        """``h = [qd^2/2, 0, ...]``: kinetic energy only (no gravity on the axis)."""
+        qa, qda = self.as_states(q, qd)
+        h = np.zeros((qa.shape[0], self.n_parameters))
+        h[:, 0] = 0.5 * qda[:, 0] ** 2
+        return h
+
+
+class OneR(SingleAxis):
     """One revolute joint without gravity (2.8): ``ZZ qdd + Fv qd + Fc sign(qd) = tau``.
 
     Parameters ``X = [ZZ, Fv, Fc]`` (kg m^2, N m s/rad, N m), plus ``Toff`` (N m, a
@@ -35,20 +57,6 @@ class OneR(RobotModel):
     def reference_parameters(self) -> Array:
         """``[3, 0.4, 0.5]`` (Table 2.1), with ``Toff = 0.05`` if enabled."""
         return np.array([3.0, 0.4, 0.5] + ([0.05] if self.offset else []))
-
-    def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
-        """Rows ``[qdd, qd, sign(qd)(, 1)]``, shape ``(samples, 1, n_parameters)``."""
-        _qa, qda, qdda = self.as_states(q, qd, qdd)
-        D = self.friction_regressor(qda)
-        D[:, 0, 0] = qdda[:, 0]
-        return D
-
-    def energy_functions(self, q: ArrayLike, qd: ArrayLike) -> Array:
-        """``h = [qd^2/2, 0, 0(, 0)]``."""
-        qa, qda = self.as_states(q, qd)
-        h = np.zeros((qa.shape[0], self.n_parameters))
-        h[:, 0] = 0.5 * qda[:, 0] ** 2
-        return h
 
     def friction_regressor(self, qd: ArrayLike) -> Array:
         """``[0, qd, sign(qd)(, 1)]``, shape ``(samples, 1, n_parameters)``."""
