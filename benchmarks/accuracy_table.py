@@ -24,12 +24,8 @@ Protocol
   {1, 2, 4, 6} x ``q`` in {10, 12, 14, 16, 20}. A high ``q`` flattens the pass band at a
   fixed cutoff (the window grows to keep the cutoff), so less of the 15 Hz component is
   lost while the noise gain stays comparable.
-* ‡ Rows marked "uniform-weight edges" are *not* the library's ``edges="shrink"``: inside
-  they are the Jacobi filter, at the ends the polynomial fit of the same window and degree
-  with uniform weights (Savitzky–Golay boundary fit). The library's boundary kernels use
-  the kernel's weight ``(1 - tau)^mu tau^kappa``, which vanishes at the window ends, so for
-  large ``kappa, mu`` or ``q`` they extrapolate a high-degree fit from data that carries
-  almost no weight near the estimated instant; these rows measure the proposed fix.
+* Boundary estimates of the Jacobi filters (``edges="shrink"``) are the uniformly
+  weighted polynomial fits of the same window and degree (see docs/concepts.md, *Edges*).
 """
 
 from __future__ import annotations
@@ -95,19 +91,6 @@ def impulse_filter(run: Estimator, order: int, length: int = 4001) -> FIRFilter:
     return FIRFilter(taps, FS, order, 0.0, lead=half, exactness_degree=-1)
 
 
-def uniform_edges(filt: FIRFilter) -> Estimator:
-    """‡ The Jacobi filter inside, and at the ends (incomplete windows) the boundary fits of
-    the same window and degree with *uniform* weights (Savitzky–Golay ``shrink``) instead of
-    the kernel's weight, which vanishes at the window ends. Not the library's
-    ``edges="shrink"``: a measured proposal for it."""
-    sg = SavitzkyGolay(filt.order, filt.ntaps, int(filt.exactness_degree or 0)).realize(FS)
-
-    def run(x: np.ndarray) -> np.ndarray:
-        inner = filt.apply(x)
-        return np.asarray(np.where(np.isnan(inner), sg.apply(x, edges="shrink"), inner))
-    return run
-
-
 def ours(order: int, target: float) -> list[Method]:
     out = []
     for label, kw in (("central Jacobi κ=μ=2 q=2 (exact)", {"kappa": 2.0, "mu": 2.0, "q": 2}),
@@ -120,12 +103,6 @@ def ours(order: int, target: float) -> list[Method]:
         d = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact", **kw)
         out.append(Method(label, f"T={d.T:g} s", d.cutoff,
                           lambda x, f=d.filter: f.apply(x, edges="shrink")))
-    k_t, q_t = TUNED[order]
-    for kw in ({"kappa": 2.0, "mu": 2.0, "q": 2}, {"kappa": k_t, "mu": k_t, "q": q_t}):
-        d = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact", **kw)
-        out.append(Method(f"central Jacobi κ=μ={kw['kappa']:g} q={kw['q']} (exact), "
-                          "uniform-weight edges‡", f"T={d.T:g} s", d.cutoff,
-                          uniform_edges(d.filter)))
     best = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact",
                   minimize="noise_l2", kappas=(0.0, 0.5, 1.0, 2.0, 4.0), qs=(0, 1, 2, 3))
     dd = best.design

@@ -171,7 +171,7 @@ class Bank:
             Interval mode: rows ``[t_a, t_b]`` in seconds, on the sample grid (``t * fs``
             whole to 1e-9 relative), ``0 <= t_a < t_b <= (len - 1) / fs``. Each function is
             rescaled to each interval, ``fn.with_window(t_b - t_a)`` (same shape parameters).
-        rule : {"trapezoidal", "simpson"}, default "trapezoidal"
+        rule : {"trapezoidal", "simpson", "exact"}, default "trapezoidal"
             Quadrature on the samples (``"simpson"``: even sample count per window).
         axis : int, default 0
             Time axis of ``x``.
@@ -270,6 +270,9 @@ class Bank:
         One evaluation per function for all lengths together, using the homogeneity
         ``g_T^(d)(t) = (T / T0)^(p - d) g_T0^(d)(t T0 / T)``: ``W[j, m] = c_m T g_j,T^(d)(m/fs)``.
         """
+        if rule == "exact":  # the moment correction depends on each function and length
+            return [np.stack([fn.with_window(int(m) / fs).samples(derivative, fs, "exact")
+                              for fn in self._functions]) for m in lengths]
         counts = lengths + 1
         u = np.concatenate([np.arange(c) / (c - 1) for c in counts])
         c = np.concatenate([quadrature_weights(int(m), rule) for m in lengths])

@@ -48,8 +48,13 @@ from numpy.typing import ArrayLike, NDArray
 from jacobidiff import _validation as check
 from jacobidiff.filters import FIRFilter
 
-Rule = Literal["trapezoidal", "simpson"]
-RULES: tuple[str, ...] = ("trapezoidal", "simpson")
+Rule = Literal["trapezoidal", "simpson", "exact"]
+RULES: tuple[str, ...] = ("trapezoidal", "simpson", "exact")
+
+#: Polynomial degree up to which ``rule="exact"`` weights integrate ``g^(k) x`` exactly
+#: (capped at ``N - 1`` for a window of ``N`` intervals).
+EXACT_DEGREE = 6
+_MOMENT_NODES = 96
 
 #: Relative tolerance for ``T * fs`` (or an interval end times ``fs``) to count as whole.
 GRID_TOL = 1e-9
@@ -70,11 +75,13 @@ def quadrature_weights(n_intervals: int, rule: str) -> NDArray[np.float64]:
     """Weights ``c_m`` (sum 1) of ``integral_0^1 f ≈ sum_m c_m f(m / N)``, ``m = 0 .. N``.
 
     ``"trapezoidal"``: ``1/N`` inside, ``1/(2N)`` at both ends. ``"simpson"``: composite
-    Simpson 1/3 (``N`` even), ``(1, 4, 2, 4, ..., 4, 1) / (3N)``.
+    Simpson 1/3 (``N`` even), ``(1, 4, 2, 4, ..., 4, 1) / (3N)``. ``"exact"`` starts from
+    the trapezoidal weights (its moment correction needs ``g``: see
+    :meth:`ModulatingFunction.samples`).
     """
     check.choice("rule", rule, RULES)
     c = np.ones(n_intervals + 1)
-    if rule == "trapezoidal":
+    if rule in ("trapezoidal", "exact"):
         c[[0, -1]] = 0.5
     else:
         if n_intervals % 2:
@@ -202,7 +209,31 @@ class ModulatingFunction(abc.ABC):
         n_int = self.n_intervals(fs)
         c = quadrature_weights(n_int, rule)
         t = np.arange(n_int + 1) * (self.T / n_int)
-        return np.asarray(self.T * c * self.derivative(k, t))
+        w = np.asarray(self.T * c * self.derivative(k, t))
+        return self._moment_corrected(w, k) if rule == "exact" else w
+
+    def _moment_corrected(self, w: NDArray[Any], k: int) -> NDArray[Any]:
+        """Smallest change of the weights ``w`` (oldest first) after which
+        ``sum_m w_m p(t_m) = integral_0^T g^(k) p`` for every polynomial ``p`` of degree
+        ``<= min(EXACT_DEGREE, N - 1)``.
+
+        The moments of ``g^(k)`` come from Gauss–Legendre quadrature of its closed form;
+        the constraints are written in a Legendre basis of the window and solved by QR.
+        """
+        n_taps = w.size
+        degree = min(EXACT_DEGREE, n_taps - 2)
+        if degree < 0:
+            return w
+        from numpy.polynomial import legendre
+
+        z = np.linspace(-1.0, 1.0, n_taps)
+        basis = legendre.legvander(z, degree)  # (N+1, degree+1)
+        x, wq = legendre.leggauss(_MOMENT_NODES)
+        vals = self.derivative(k, self.T * (x + 1.0) / 2.0)
+        moments = (self.T / 2.0) * (legendre.legvander(x, degree).T @ (wq * vals))
+        q, r = np.linalg.qr(basis)
+        coef = np.linalg.solve(r.T, moments) - q.T @ w
+        return np.asarray(w + q @ coef)
 
     def fir(self, k: int, fs: float, *, rule: Rule = "trapezoidal",
             normalized: bool = False) -> FIRFilter:
@@ -214,10 +245,13 @@ class ModulatingFunction(abc.ABC):
             Derivative of ``g`` sampled, ``0 <= k <= order``.
         fs : float
             Sampling rate in Hz; ``T * fs`` must be a whole number ``N``.
-        rule : {"trapezoidal", "simpson"}, default "trapezoidal"
+        rule : {"trapezoidal", "simpson", "exact"}, default "trapezoidal"
             Quadrature of the window integral (``"simpson"`` needs ``N`` even). Since
             ``g^(k)`` vanishes at both ends for ``k < K``, the trapezoidal rule there equals
-            the plain sum ``Ts sum_m g^(k)(m Ts) x_m`` used in the source.
+            the plain sum ``Ts sum_m g^(k)(m Ts) x_m`` used in the source. ``"exact"``:
+            the trapezoidal weights corrected (least change) so that the window integral
+            of ``g^(k) x`` is exact for polynomial ``x`` of degree ``<= EXACT_DEGREE``
+            (6, or ``N - 1`` on shorter windows): far more accurate on short windows.
         normalized : bool, default False
             ``False``: output ``integral g^(k)(t - t_a) x(t) dt`` over ``[t_i - T, t_i]``.
             ``True``: taps times ``(-1)^k / integral g``, output the ``g``-weighted mean of

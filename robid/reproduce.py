@@ -260,8 +260,10 @@ def _table_2_2(quick: bool) -> dict[str, Any]:
     data = two_r_data(quick)
     robot = TwoR()
     X = robot.reference_parameters
+    # rule="exact": moment-corrected window quadrature; the trapezoidal sums of the
+    # asymmetric JMF on 11-sample windows alone cost up to 0.4 % on friction parameters
     res = identify(data, robot, "mf-power", filters=butterworth_filters(),
-                   bank=source_bank(smf=False), intervals=0.1, trim=2.0)
+                   bank=source_bank(smf=False), intervals=0.1, trim=2.0, rule="exact")
     rows = _rows(PARAMS_2R, X, res.estimates, None)
     for r, rel in zip(rows, res.relative_std, strict=True):
         src = SOURCE_2_2[r["parameter"]]
@@ -274,7 +276,8 @@ def _table_2_2(quick: bool) -> dict[str, Any]:
 
 
 def _render_2_2(result: dict[str, Any]) -> str:
-    out = ["table-2.2: MF + power, difference + Butterworth, JMF (2.9), 0.1 s intervals"
+    out = ["table-2.2: MF + power, difference + Butterworth, JMF (2.9), 0.1 s intervals, "
+           "exact quadrature"
            + (" (quick)" if result["quick"] else ""),
            f"  {'param':6s} {'true':>7s} {'estimate':>10s} {'err %':>8s} {'rel std %':>9s} "
            f"{'source':>7s} {'src std %':>9s}"]

@@ -101,10 +101,9 @@ def test_tables_4_2_4_3_full(name):
 @pytest.mark.slow
 def test_table_2_2_full():
     res = STUDIES["table-2.2"].run()
-    # the source states every parameter within 0.25 %; with the literal set-up we get
-    # 0.27 % on Fv1 (quadrature of the asymmetric JMF on 11-sample windows, docs/robid.md)
-    assert res["max_abs_error_percent"] < 0.3
-    assert sum(abs(r["error_percent"]) < 0.25 for r in res["rows"]) >= 7
+    # the source's claim: every parameter within 0.25 % (met with the exact quadrature;
+    # trapezoidal sums on 11-sample windows give 0.27 % on Fv1, docs/robid.md)
+    assert res["max_abs_error_percent"] < 0.25
 
 
 @pytest.mark.slow
