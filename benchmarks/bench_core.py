@@ -55,7 +55,8 @@ def bench_apply(ntaps: int, length: int) -> list[str]:
         t_alg = median_time(lambda: alg.estimateDer(1, x, method="trapezoidal", conv="valid"),
                             repeat=5)
     rows.append(f"| AlgDiff estimateDer, {ntaps} taps, {length:.0e} samples | "
-                f"{t_alg * 1e3:.2f} | ours is {t_alg / ours:.1f}x faster | | |")
+                f"{t_alg * 1e3:.2f} | AlgDiff / ours = {t_alg / ours:.2f} (above 1: we are "
+                "faster) | | |")
     return rows
 
 
