@@ -77,3 +77,18 @@ def signal(name: str, x: Any, *, axis: int, min_length: int = 1) -> NDArray[np.f
         raise ValueError(f"{name} needs at least {min_length} samples along axis {axis}, "
                          f"got {arr.shape[axis]}")
     return arr
+
+
+def whole_intervals(name: str, seconds: float, fs: float, *, tol: float = 1e-9) -> int:
+    """``seconds * fs`` as a whole number ``N >= 1`` of sampling intervals, or raise.
+
+    The product must be within ``tol`` (relative) of an integer: a window or interval that
+    does not fall on the sample grid is rejected rather than silently rounded.
+    """
+    ratio = seconds * fs
+    count = round(ratio)
+    if count < 1 or abs(ratio - count) > tol * max(ratio, 1.0):
+        raise ValueError(
+            f"{name}={seconds!r} s is not a whole number of sampling periods at fs={fs!r} Hz "
+            f"({name}*fs = {ratio!r}); choose {name} = N/fs with integer N >= 1")
+    return int(count)

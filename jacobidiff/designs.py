@@ -54,13 +54,10 @@ def _window_intervals(T: float | None, N: int | None, fs: float) -> int:
     if N is not None:
         return N
     assert T is not None
-    ratio = T * fs
-    count = round(ratio)
-    if count < 1 or abs(ratio - count) > GRID_TOL * max(ratio, 1.0):
-        raise ValueError(
-            f"T={T!r} s is not a whole number of sampling periods at fs={fs!r} Hz "
-            f"(T*fs = {ratio!r}); choose T = N/fs with integer N >= 1, or pass N")
-    return int(count)
+    try:
+        return check.whole_intervals("T", T, fs, tol=GRID_TOL)
+    except ValueError as exc:
+        raise ValueError(f"{exc}, or pass N") from None
 
 
 @dataclass(frozen=True)

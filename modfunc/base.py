@@ -62,13 +62,7 @@ GRID_TOL = 1e-9
 
 def window_intervals(T: float, fs: float, name: str = "T") -> int:
     """Number ``N = T * fs`` of sampling intervals in a window, checked to be whole and >= 1."""
-    ratio = T * fs
-    count = round(ratio)
-    if count < 1 or abs(ratio - count) > GRID_TOL * max(ratio, 1.0):
-        raise ValueError(
-            f"{name}={T!r} s is not a whole number (>= 1) of sampling periods at fs={fs!r} Hz "
-            f"({name}*fs = {ratio!r}); choose {name} = N/fs with integer N >= 1")
-    return int(count)
+    return check.whole_intervals(name, T, fs, tol=GRID_TOL)
 
 
 def quadrature_weights(n_intervals: int, rule: str) -> NDArray[np.float64]:
