@@ -10,7 +10,7 @@ sys.path.insert(0, str(ROOT))
 
 project = "jacobidiff"
 author = "jacobidiff developers"
-copyright = "2026, jacobidiff developers"  # noqa: A001
+copyright = "2026, jacobidiff developers"
 release = "0.1.0"
 
 extensions = [
