@@ -228,7 +228,8 @@ def _units(robot_name: str, n_joints: int) -> tuple[tuple[str, ...], tuple[str, 
     return ("rad",) * n_joints, ("N m",) * n_joints
 
 
-def _filters(args: argparse.Namespace, fs: float) -> tuple[FilterSet, dict[str, Any]]:
+def _filters(args: argparse.Namespace, fs: float, n_samples: int
+             ) -> tuple[FilterSet, dict[str, Any]]:
     """The filter set of ``--differentiator`` tuned to ``--cutoff`` at ``fs``."""
     from .models import FilterSet
 
@@ -246,6 +247,12 @@ def _filters(args: argparse.Namespace, fs: float) -> tuple[FilterSet, dict[str, 
         return FilterSet(*realized), info
     from jacobidiff import design
 
+    # a central Jacobi window spans about 1.5 fs / cutoff samples (kappa = mu = 2, q = 2)
+    approx = 1.5 * fs / cutoff
+    if approx > n_samples / 2:
+        raise CLIError(f"--cutoff {cutoff:g} Hz needs Jacobi windows of about {approx:.0f} "
+                       f"samples, more than half of the {n_samples} samples of the record; "
+                       f"raise --cutoff")
     designs = [design(n, cutoff, fs, kind="central", kappa=args.kappa, mu=args.mu, q=args.q,
                       rule=args.rule) for n in (0, 1, 2)]
     info = {"kind": "jacobi", "kappa": args.kappa, "mu": args.mu, "q": args.q,
@@ -338,7 +345,7 @@ def _identify_columns(args: argparse.Namespace) -> int:
                        name=path.name)
     fs = data.fs
     bar.step("filters")
-    filters, finfo = _filters(args, fs)
+    filters, finfo = _filters(args, fs, data.n_samples)
     bank = None
     intervals = _floats(args.intervals, "--intervals")
     if args.model == "mf-power":
