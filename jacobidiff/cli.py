@@ -855,6 +855,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return exc.code if isinstance(exc.code, int) else 2
     try:
         return int(args.func(args))
+    except BrokenPipeError:  # e.g. piped into `head`: stop quietly
+        import os
+
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
     except (ValueError, TypeError, OSError, LookupError, ArithmeticError,
             NotImplementedError) as exc:
         print(f"jacobidiff: error: {_one_line(exc)}", file=sys.stderr)
