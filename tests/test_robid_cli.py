@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import subprocess
@@ -11,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import scipy.io
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from robid.datasets import find_emps_file
 
@@ -165,3 +168,322 @@ def test_reproduce_command() -> None:
         table = _robid("reproduce", "pendulum", "--quick")
         assert table.returncode == 0 and table.stdout.strip()
         assert table.stdout == STUDIES["pendulum"].render(out) + "\n"
+
+
+# --- column data: simulate -> identify round trips ------------------------------------
+
+def _json(proc: subprocess.CompletedProcess[str]) -> dict:
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout)
+
+
+def _estimates(out: dict) -> np.ndarray:
+    return np.array([p["estimate"] for p in out["parameters"].values()])
+
+
+@pytest.fixture(scope="module")
+def sim2r(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    """``robid simulate --robot 2r`` (20 s at 100 Hz, noise-free) written as CSV."""
+    path = tmp_path_factory.mktemp("cli") / "run2r.csv"
+    out = _json(_robid("simulate", "--robot", "2r", "--seed", "1", "--duration", "20",
+                       "--output", str(path), "--json"))
+    return path, out
+
+
+def test_simulate_writes_what_the_library_simulates(sim2r: tuple[Path, dict]) -> None:
+    """The file holds exactly robid.simulate's output for the documented defaults."""
+    from robid import robots, simulate
+    from robid.simulate import ComputedTorquePID
+    from robid.trajectories import QuinticViaPoints
+
+    path, out = sim2r
+    robot = robots.TwoR()
+    X = robot.reference_parameters
+    assert out["parameters"] == dict(zip(robot.parameter_names, X.tolist(), strict=True))
+    assert out["n_samples"] == 2001 and out["columns"][:5] == ["t", "q1", "q2", "tau1", "tau2"]
+    traj = QuinticViaPoints.random(11, 2, 20.0, low=-np.pi, high=np.pi, seed=1)
+    ref = simulate(robot, X, traj, fs=100.0,
+                   controller=ComputedTorquePID.from_poles(robot, X, w=10.0, xi=0.8))
+    table = np.genfromtxt(path, delimiter=",", names=True)
+    np.testing.assert_array_equal(table["t"], ref.t)
+    for j in range(2):
+        np.testing.assert_array_equal(table[f"q{j + 1}"], ref.q[:, j])
+        np.testing.assert_array_equal(table[f"tau{j + 1}"], ref.tau[:, j])
+        np.testing.assert_array_equal(table[f"qd{j + 1}"], ref.qd[:, j])
+
+
+def test_round_trip_2r_csv_recovers_the_parameters(sim2r: tuple[Path, dict]) -> None:
+    path, sim = sim2r
+    X = np.array(list(sim["parameters"].values()))
+    out = _json(_robid("identify", "--robot", "2r", "--data", str(path), "--model", "energy",
+                       "--differentiator", "jacobi", "--cutoff", "5", "--json", "--quiet"))
+    assert list(out["parameters"]) == list(sim["parameters"])
+    err = 100 * (_estimates(out) - X) / X
+    assert np.max(np.abs(err)) < 0.5, err
+    d = out["differentiator"]
+    assert d["kind"] == "jacobi" and d["target_cutoff_hz"] == 5.0
+    # each filter is tuned to the cutoff: the achieved -3 dB points are within 10 %
+    assert all(abs(fc - 5.0) < 0.5 for fc in d["achieved_cutoff_hz"])
+    for p in out["parameters"].values():
+        assert p["relative_std_percent"] == pytest.approx(100 * p["std"] / abs(p["estimate"]))
+    # the readable table shows the same estimates (6 significant digits)
+    table = _robid("identify", "--robot", "2r", "--data", str(path), "--model", "energy",
+                   "--differentiator", "jacobi", "--cutoff", "5")
+    assert table.returncode == 0, table.stderr
+    rows = {line.split()[0]: line.split() for line in table.stdout.splitlines()[3:11]}
+    for name, p in out["parameters"].items():
+        assert float(rows[name][-3]) == pytest.approx(p["estimate"], rel=1e-5)
+    assert "ENERGY-OLS  robot: 2r" in table.stdout and "cond(W) =" in table.stdout
+
+
+def test_round_trip_1r_npz_with_noise_mf_power(tmp_path: Path) -> None:
+    """Noise at 30 dB (amplitude SNR): the file holds the clean simulation plus noise at
+    exactly that SNR, and MF + power recovers ZZ within 0.5 %, the friction within 5 %."""
+    from robid import robots, simulate
+    from robid.simulate import snr
+    from robid.trajectories import QuinticViaPoints
+
+    path = tmp_path / "run1r.npz"
+    sim = _json(_robid("simulate", "--robot", "1r", "--seed", "3", "--duration", "30",
+                       "--snr-db", "30", "--snr-kind", "amplitude", "--output", str(path),
+                       "--json"))
+    robot = robots.OneR()
+    X = robot.reference_parameters
+    clean = simulate(robot, X, QuinticViaPoints.random(16, 1, 30.0, low=-np.pi, high=np.pi,
+                                                        seed=3), fs=100.0)
+    with np.load(path) as npz:
+        q, tau = npz["q1"], npz["tau1"]
+    for noisy, ref in ((q, clean.q[:, 0]), (tau, clean.tau[:, 0])):
+        assert float(snr(ref, noisy - ref, "amplitude")) == pytest.approx(30.0, abs=1e-9)
+    assert sim["snr_db"] == 30.0 and sim["snr_kind"] == "amplitude"
+    out = _json(_robid("identify", "--robot", "1r", "--data", str(path), "--model",
+                       "mf-power", "--differentiator", "jacobi", "--cutoff", "4",
+                       "--method", "wls", "--json"))
+    err = 100 * (_estimates(out) - X) / X
+    assert abs(err[0]) < 0.5 and np.max(np.abs(err[1:])) < 5.0, err
+    assert out["method"] == "wls" and out["intervals_s"] == [0.5, 1.0]
+
+
+def test_round_trip_power_snr_kind(tmp_path: Path) -> None:
+    from robid.simulate import snr
+
+    path = tmp_path / "p.npz"
+    clean = tmp_path / "c.npz"
+    for file, extra in ((path, ["--snr-db", "25", "--snr-kind", "power"]), (clean, [])):
+        _json(_robid("simulate", "--robot", "pendulum", "--duration", "6", "--trajectory",
+                     "fourier", "--output", str(file), "--json", *extra))
+    with np.load(path) as noisy, np.load(clean) as ref:
+        for key in ("q1", "tau1"):
+            assert float(snr(ref[key], noisy[key] - ref[key], "power")) == pytest.approx(25.0)
+
+
+def test_identify_mat_file_with_column_mapping_and_fs(tmp_path: Path) -> None:
+    """A MATLAB file with other column names and no time vector (``--fs``); Butterworth
+    tuned to a cutoff; IDIM on the pendulum recovers ZZ, Fv, MX."""
+    npz = tmp_path / "pend.npz"
+    _json(_robid("simulate", "--robot", "pendulum", "--seed", "4", "--duration", "20",
+                 "--output", str(npz), "--json"))
+    with np.load(npz) as data:
+        mat = {"theta": data["q1"][:, None], "u": data["tau1"][:, None],
+               "label": "pendulum run"}
+    path = tmp_path / "log.mat"
+    scipy.io.savemat(path, mat)
+    out = _json(_robid("identify", "--robot", "pendulum", "--data", str(path), "--fs", "100",
+                       "--position", "theta", "--torque", "u", "--model", "idim",
+                       "--differentiator", "butterworth", "--cutoff", "8", "--filter-order",
+                       "4", "--json"))
+    from robid import robots
+
+    X = robots.Pendulum().reference_parameters
+    err = 100 * (_estimates(out) - X) / X
+    assert np.max(np.abs(err)) < 1.0, err
+    assert out["columns"] == {"time": "--fs 100", "position": ["theta"], "torque": ["u"]}
+    assert out["differentiator"]["butterworth_cutoff_hz"] == 8.0
+
+
+def test_identify_emps_robot_on_column_data(tmp_path: Path) -> None:
+    path = tmp_path / "emps.csv"
+    _json(_robid("simulate", "--robot", "emps", "--seed", "2", "--duration", "20",
+                 "--output", str(path), "--json"))
+    out = _json(_robid("identify", "--robot", "emps", "--data", str(path), "--model", "power",
+                       "--differentiator", "jacobi", "--method", "lsmr", "--json"))
+    from robid import robots
+
+    X = robots.EMPSRigid().reference_parameters
+    assert list(out["parameters"]) == ["M", "Fv", "Fc", "OF"]
+    assert out["parameters"]["M"]["unit"] == "kg"
+    err = 100 * (_estimates(out) - X) / X
+    assert np.max(np.abs(err)) < 0.5, err
+
+
+# --- malformed inputs and bad options (column data, simulate) ---------------------------
+
+@pytest.fixture(scope="module")
+def good_npz(sim2r: tuple[Path, dict]) -> Path:
+    table = np.genfromtxt(sim2r[0], delimiter=",", names=True)
+    path = sim2r[0].with_name("good.npz")
+    np.savez(path, **{k: table[k] for k in table.dtype.names or ()})
+    return path
+
+
+def test_malformed_column_files(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                good_npz: Path) -> None:
+    def ident(path: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+        return _in_process(capsys, "identify", "--robot", "1r", "--data", str(path), *extra)
+
+    cases = {
+        "text.csv": ("t,q1,tau1\n0,0,1\n0.01,0.1,x\n", "line 3 holds a non-numeric field"),
+        "ragged.csv": ("t,q1,tau1\n0,0,1\n0.01,0.1\n", "line 3 has 2 fields, the header has 3"),
+        "empty.csv": ("", "empty CSV file"),
+        "dup.csv": ("t,q1,q1\n0,0,1\n", "distinct non-empty column names"),
+        "junk.npz": ("garbage", "not a readable NPZ file"),
+        "junk.mat": ("garbage", "not a readable MATLAB v5 file"),
+        "run.txt": ("t,q1,tau1\n", "unknown file type '.txt'"),
+    }
+    for name, (text, match) in cases.items():
+        path = tmp_path / name
+        path.write_text(text)
+        _fails_cleanly(ident(path), match)
+    _fails_cleanly(ident(tmp_path / "absent.csv"), "data file not found")
+    t = np.arange(400) * 0.01
+    t[200:] += 0.004
+    np.savez(tmp_path / "jitter.npz", t=t, q1=np.sin(t), tau1=np.cos(t))
+    _fails_cleanly(ident(tmp_path / "jitter.npz"), "time column 't' is not uniformly sampled")
+    np.savez(tmp_path / "nan.npz", t=t[:100], q1=np.r_[np.zeros(50), np.nan, np.zeros(49)],
+             tau1=np.zeros(100))
+    _fails_cleanly(ident(tmp_path / "nan.npz", "--fs", "100"), "q must be finite")
+    np.savez(tmp_path / "short.npz", t=t[:100], q1=np.zeros(100), tau1=np.zeros(99))
+    _fails_cleanly(ident(tmp_path / "short.npz", "--fs", "100"), "different lengths")
+    _fails_cleanly(ident(good_npz, "--position", "q7"),
+                   "column(s) q7 (--position) not found; the file holds")
+    _fails_cleanly(ident(good_npz, "--time", "clock"), "column(s) clock (--time) not found")
+    _fails_cleanly(ident(good_npz, "--position", "q1,q2"), "--position must name 1 column")
+    # a real subprocess for one malformed file: no traceback reaches the user
+    _fails_cleanly(_robid("identify", "--robot", "1r", "--data", str(tmp_path / "junk.mat")),
+                   "not a readable MATLAB v5 file")
+
+
+@pytest.mark.parametrize("extra, match", [
+    ((), "--robot is required for column data"),
+    (("--robot", "1r", "--fs", "100", "--time", "t"), "--time: not allowed with argument --fs"),
+    (("--robot", "2r", "--cutoff", "80"), "--cutoff must be in (0, fs/2) = (0, 50) Hz"),
+    (("--robot", "2r", "--cutoff", "0.01", "--differentiator", "jacobi"),
+     "more than half of the 2001 samples"),
+    (("--robot", "2r", "--differentiator", "jacobi-source"), "applies to --dataset emps only"),
+    (("--robot", "2r", "--validate", "x.mat"), "--validate applies to --dataset emps only"),
+    (("--robot", "2r", "--matlab-compat"), "--matlab-compat applies to --dataset emps only"),
+    (("--robot", "2r", "--asymmetric"), "--asymmetric applies to --robot emps only"),
+    (("--robot", "pendulum", "--offsets"), "not pendulum"),
+    (("--robot", "2r", "--differentiator", "jacobi", "--kappa", "-3"), "kappa must be in"),
+    (("--robot", "2r", "--filter-order", "0"), "filter_order must be an integer in [1, inf]"),
+    (("--robot", "2r", "--intervals", "a,b", "--model", "mf-power"),
+     "--intervals must be comma-separated numbers"),
+    (("--robot", "2r", "--intervals", "0.5,1", "--model", "energy"),
+     "the energy model takes one interval length"),
+    (("--robot", "2r", "--fs", "-1"), "--fs must be a positive sampling rate"),
+    (("--robot", "2r", "--cutoff", "abc"), "invalid float value: 'abc'"),
+    (("--robot", "7r"), "invalid choice: '7r'"),
+    (("--robot", "2r", "--lsq", "svd"), "invalid choice: 'svd'"),
+])
+def test_identify_bad_options(capsys: pytest.CaptureFixture[str], good_npz: Path,
+                              extra: tuple[str, ...], match: str) -> None:
+    _fails_cleanly(_in_process(capsys, "identify", "--data", str(good_npz), *extra), match)
+
+
+def test_emps_dataset_rejects_column_options(capsys: pytest.CaptureFixture[str]) -> None:
+    for extra in (("--robot", "1r"), ("--cutoff", "5"), ("--position", "q1"), ("--fs", "10")):
+        _fails_cleanly(_in_process(capsys, "identify", "--dataset", "emps", "--data", "x.mat",
+                                   *extra), "applies to column data, not to --dataset emps")
+
+
+@pytest.mark.parametrize("extra, match", [
+    (("--output", "run.txt"), "--output must end in .csv or .npz"),
+    (("--output", "/no/such/dir/run.csv"), "does not exist"),
+    (("--output", "{tmp}/r.csv", "--fs", "0"), "--fs must be > 0"),
+    (("--output", "{tmp}/r.csv", "--duration", "-2"), "--duration must be > 0"),
+    (("--output", "{tmp}/r.csv", "--snr-db", "nan"), "--snr-db must be a finite number"),
+    (("--output", "{tmp}/r.csv", "--snr-kind", "db"), "invalid choice: 'db'"),
+    (("--output", "{tmp}/r.csv", "--points", "1"), "--points must be >= 2"),
+    (("--output", "{tmp}/r.csv", "--trajectory", "fourier", "--harmonics", "0"),
+     "--harmonics must be >= 1"),
+    (("--output", "{tmp}/r.csv", "--trajectory", "spline"), "invalid choice: 'spline'"),
+    (("--output", "{tmp}/r.csv", "--controller", "lqr"), "invalid choice: 'lqr'"),
+    (("--output", "{tmp}/r.csv", "--asymmetric"), "--asymmetric applies to --robot emps"),
+    ((), "the following arguments are required: --output"),
+])
+def test_simulate_bad_options(capsys: pytest.CaptureFixture[str], tmp_path: Path,
+                              extra: tuple[str, ...], match: str) -> None:
+    args = [a.replace("{tmp}", str(tmp_path)) for a in extra]
+    _fails_cleanly(_in_process(capsys, "simulate", "--robot", "2r", *args), match)
+    assert not (tmp_path / "r.csv").exists()
+
+
+def test_simulate_bad_option_subprocess() -> None:
+    _fails_cleanly(_robid("simulate", "--robot", "2r", "--output", "x.csv", "--fs", "x"),
+                   "argument --fs: invalid float value: 'x'")
+
+
+def test_help_of_every_command() -> None:
+    for command, needle in (("identify", "--position"), ("simulate", "--snr-kind"),
+                            ("reproduce", "--quiet")):
+        proc = _robid(command, "--help")
+        assert proc.returncode == 0 and needle in proc.stdout, proc.stderr
+    assert "examples:" in _robid("simulate", "--help").stdout
+
+
+# --- progress bars and --quiet --------------------------------------------------------
+
+class _TTY(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_bar_on_a_terminal_and_quiet(tmp_path: Path,
+                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    from robid.cli import main
+
+    out = tmp_path / "short.npz"
+    args = ["simulate", "--robot", "1r", "--duration", "2", "--output", str(out)]
+    for quiet in (False, True):
+        err = _TTY()
+        monkeypatch.setattr(sys, "stderr", err)
+        assert main([*args, *(["--quiet"] if quiet else [])]) == 0
+        assert ("simulate:" in err.getvalue()) is not quiet, err.getvalue()
+    # an error after the bar started: the bar is closed, then the one error line
+    err = _TTY()
+    monkeypatch.setattr(sys, "stderr", err)
+    assert main(["identify", "--robot", "1r", "--data", str(out), "--cutoff", "90"]) == 2
+    assert err.getvalue().rstrip().endswith("robid: error: --cutoff must be in (0, fs/2) = "
+                                            "(0, 50) Hz, got 90")
+
+
+def test_reproduce_quiet(capsys: pytest.CaptureFixture[str]) -> None:
+    loud = _in_process(capsys, "reproduce", "--list")
+    quiet = _in_process(capsys, "reproduce", "--list", "--quiet")
+    assert loud.returncode == quiet.returncode == 0
+    assert quiet.stdout == loud.stdout and quiet.stderr == ""
+
+
+# --- the CSV reader (property) --------------------------------------------------------
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.from_regex(r"[A-Za-z_][A-Za-z0-9_]{0,8}", fullmatch=True), min_size=1,
+                max_size=4, unique=True),
+       st.integers(1, 6), st.data())
+def test_csv_columns_read_back_exactly(names: list[str], rows: int,
+                                       data: st.DataObject) -> None:
+    import tempfile
+
+    from robid.cli import _read_columns
+
+    values = np.array(data.draw(st.lists(
+        st.lists(st.floats(allow_nan=False, allow_infinity=False, width=64),
+                 min_size=len(names), max_size=len(names)), min_size=rows, max_size=rows)))
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "c.csv"
+        np.savetxt(path, values.reshape(rows, len(names)), delimiter=",",
+                   header=",".join(names), comments="", fmt="%.17g")
+        cols = _read_columns(path)
+    assert list(cols) == names
+    for j, name in enumerate(names):
+        np.testing.assert_array_equal(cols[name], values.reshape(rows, len(names))[:, j])
