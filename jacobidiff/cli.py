@@ -609,7 +609,7 @@ def _write_table(out: str | None, names: list[str], data: NDArray[np.float64]) -
         w = csv.writer(sys.stdout, lineterminator="\n")
         w.writerow(names)
         for row in data:
-            w.writerow([format(v, ".10g") for v in row])
+            w.writerow([repr(float(v)) for v in row])
         return
     path = Path(out)
     suffix = path.suffix.lower()
@@ -623,7 +623,7 @@ def _write_table(out: str | None, names: list[str], data: NDArray[np.float64]) -
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(names)
         for row in data:
-            w.writerow([format(v, ".17g") for v in row])
+            w.writerow([repr(float(v)) for v in row])
 
 
 def _cmd_apply(args: argparse.Namespace) -> int:
@@ -657,7 +657,7 @@ def _cmd_apply(args: argparse.Namespace) -> int:
     if not cols:
         raise CLIError(f"{path} has no signal column besides the time column")
     if args.filter is not None:
-        for name in ("cutoff", "kind", "kappa", "mu", "q", "xi", "minimize"):
+        for name in _APPLY_DEFAULTS:
             if getattr(args, name) != _APPLY_DEFAULTS[name]:
                 raise CLIError(f"--filter and --{name} cannot be combined (put it in the "
                                "filter spec)")
@@ -711,8 +711,16 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 # parser
 # --------------------------------------------------------------------------------------
 _APPLY_DEFAULTS: dict[str, Any] = {"cutoff": None, "kind": "causal", "kappa": 2.0, "mu": None,
-                                   "q": 1, "xi": "optimal", "minimize": None}
+                                   "q": 1, "xi": "optimal", "rule": "exact", "minimize": None,
+                                   "kappas": None, "qs": None}
 
+_MAIN_EPILOG = """examples (each command has its own --help):
+  jacobidiff design --order 1 --cutoff 8 --fs 100 --kind central --json
+  jacobidiff compare --fs 100 --filter "central:q=2,T=0.2" --filter "savgol:window_length=21,\
+polyorder=3"
+  jacobidiff apply signal.csv --order 1 --cutoff 8 --out dx.csv
+  jacobidiff demo
+"""
 _DESIGN_EPILOG = """examples:
   jacobidiff design --order 1 --cutoff 8 --fs 100 --kind central --q 2
   jacobidiff design --order 2 --cutoff 5 --fs 1000 --kind causal --kappa 1 --json
@@ -771,7 +779,8 @@ def _add_jacobi_options(p: argparse.ArgumentParser, *, cutoff_required: bool) ->
 def build_parser() -> argparse.ArgumentParser:
     """The ``jacobidiff`` argument parser (subcommands design, compare, apply, demo)."""
     raw = argparse.RawDescriptionHelpFormatter
-    parser = _Parser(prog="jacobidiff", description=__doc__, formatter_class=raw)
+    parser = _Parser(prog="jacobidiff", description=__doc__, epilog=_MAIN_EPILOG,
+                     formatter_class=raw)
     sub = parser.add_subparsers(dest="command", required=True)
 
     design = sub.add_parser(

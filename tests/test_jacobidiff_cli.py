@@ -335,6 +335,8 @@ def test_help_has_examples(capsys: pytest.CaptureFixture[str], command: str) -> 
     proc = _in(capsys, command, "--help")
     assert proc.returncode == 0
     assert "example" in proc.stdout and f"jacobidiff {command}" in proc.stdout
+    top = _in(capsys, "--help")
+    assert top.returncode == 0 and f"  jacobidiff {command}" in top.stdout
 
 
 # --------------------------------------------------------------------------------------
@@ -391,6 +393,8 @@ def test_bad_options(capsys: pytest.CaptureFixture[str], tmp_path: Path,
     ("t,x\n0,1\n0.01,nan\n0.02,3\n", "must be finite", []),
     ("t,x\n0,1\n0.01,2\n0.02,3\n", "cannot be combined", ["--filter", "savgol:window_length="
                                                           "3,polyorder=1", "--kind", "central"]),
+    ("t,x\n0,1\n0.01,2\n0.02,3\n", "--filter and --rule cannot be combined",
+     ["--filter", "savgol:window_length=3,polyorder=1", "--rule", "simpson"]),
     ("t,x\n0,1\n0.01,2\n0.02,3\n", "--out y.txt must end in .csv or .npy", ["--out", "y.txt"]),
     ("t,x\n0,1\n0.01,2\n0.02,3\n", "give either --fs or --time", ["--fs", "10", "--time", "t"]),
 ])
