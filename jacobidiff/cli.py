@@ -135,6 +135,13 @@ class FilterSpec:
         return _build(self.kind, p, fs)
 
 
+def _check_rule(kind: str, rule: str) -> None:
+    # the library's tuner would only report "no realizable window" for this combination
+    if kind == "central" and rule == "midpoint":
+        raise CLIError("rule 'midpoint' is not available for central differentiators (its "
+                       "taps sit between samples); use trapezoidal, simpson, product or exact")
+
+
 def _build(kind: str, p: dict[str, Any], fs: float) -> Filter:
     from .comparators import ButterworthDifference, FIRDifference, SavitzkyGolay
     from .designs import CausalJacobi, CentralJacobi
@@ -145,6 +152,7 @@ def _build(kind: str, p: dict[str, Any], fs: float) -> Filter:
         mu = p.get("mu", kappa)
         q = p.get("q", 1)
         rule = p.get("rule", "exact")
+        _check_rule(kind, rule)
         xi = p.get("xi", "optimal")
         windows = [k for k in ("T", "N", "cutoff") if k in p]
         if len(windows) != 1:
@@ -387,6 +395,7 @@ def _design_from_args(args: argparse.Namespace, fs: float) -> Design:
 
     if args.cutoff is None:
         raise CLIError("--cutoff is required (target -3 dB cutoff in Hz)")
+    _check_rule(args.kind, args.rule)
     xi: float | str = args.xi if args.xi == "optimal" else _to_float("--xi", args.xi)
     mu = args.kappa if args.mu is None else args.mu
     return design(args.order, args.cutoff, fs, kind=args.kind, kappa=args.kappa, mu=mu,

@@ -351,6 +351,10 @@ def test_usage_errors_subprocess() -> None:
 
 
 @pytest.mark.parametrize(("args", "match"), [
+    ([], "the following arguments are required: command"),
+    (["design", "--fs", "100", "--cutoff", "8", "--colour", "red"], "unrecognized arguments"),
+    (["design", "--fs", "100", "--cutoff", "8", "--kind", "central", "--rule", "midpoint"],
+     "midpoint"),
     (["design", "--fs", "abc", "--cutoff", "8"], "invalid float value"),
     (["design", "--fs", "100", "--cutoff", "80"], "cutoff must be in (0, 50)"),
     (["design", "--fs", "100", "--cutoff", "8", "--kind", "sideways"], "invalid choice"),
@@ -365,6 +369,9 @@ def test_usage_errors_subprocess() -> None:
     (["compare", "--fs", "100", "--filter", "savgol:window_length"], "is not key=value"),
     (["compare", "--fs", "100", "--filter", "butterworth:cutoff=8,cutoff=9"], "given twice"),
     (["compare", "--fs", "100", "--filter", "central:q=2"], "exactly one of T"),
+    (["compare", "--fs", "100", "--filter", "central:T=0.2,rule=midpoint"],
+     "rule 'midpoint' is not available"),
+    (["compare", "--fs", "100", "--filter", "causal:T=0.2,rule=bogus"], "rule must be one of"),
     (["compare", "--fs", "100", "--filter", "central:T=0.25"], "even number"),
     (["compare", "--fs", "100", "--filter", "butterworth:cutoff=8,zero_phase=maybe"],
      "zero_phase must be true or false"),
@@ -451,6 +458,28 @@ def test_malformed_spec_files(capsys: pytest.CaptureFixture[str], tmp_path: Path
     else:
         path.write_text(content)
     _fails_cleanly(_in(capsys, "compare", "--spec", str(path)), match)
+
+
+def test_tuned_spec_equals_design_and_time_column_by_name(
+        capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    proc = _in(capsys, "compare", "--fs", "200", "--order", "2", "--json", "--filter",
+               "causal:cutoff=12,kappa=1,mu=3,q=0")
+    row = json.loads(proc.stdout)["filters"][0]
+    d = design(2, 12.0, 200.0, kind="causal", kappa=1.0, mu=3.0, q=0)
+    assert row["name"] == d.filter.name and row["ntaps"] == d.N + 1
+    assert row["cutoff_hz"] == pytest.approx(d.cutoff, rel=1e-12)
+    # time column last, named; a signal column chosen by index
+    src = tmp_path / "s.csv"
+    t = 0.25 + np.arange(100) / 200.0
+    src.write_text("a,time\n" + "".join(f"{3 * v * v!r},{v!r}\n" for v in t.tolist()))
+    proc = _in(capsys, "apply", str(src), "--time", "time", "--column", "0", "--filter",
+               "causal:cutoff=12,kappa=1,mu=3,q=0", "--order", "2", "--edges", "trim")
+    assert proc.returncode == 0, proc.stderr
+    rows = np.array([[float(v) for v in line.split(",")]
+                     for line in proc.stdout.splitlines()[1:]])
+    assert proc.stdout.splitlines()[0] == "t,d2_a"
+    np.testing.assert_allclose(rows[:, 0], t[d.N:] - d.delay, atol=1e-12)
+    np.testing.assert_allclose(rows[:, 1], 6.0, rtol=1e-7)  # (3 t^2)'' = 6
 
 
 def test_parse_filter_spec_converts_values() -> None:
