@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -322,7 +323,8 @@ def test_identify_emps_robot_on_column_data(tmp_path: Path) -> None:
 def good_npz(sim2r: tuple[Path, dict]) -> Path:
     table = np.genfromtxt(sim2r[0], delimiter=",", names=True)
     path = sim2r[0].with_name("good.npz")
-    np.savez(path, **{k: table[k] for k in table.dtype.names or ()})
+    cols: dict[str, Any] = {k: table[k] for k in table.dtype.names or ()}
+    np.savez(path, **cols)
     return path
 
 
