@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import io
 import json
 import math
@@ -213,6 +214,15 @@ def parse_filter_spec(text: str) -> FilterSpec:
     ------
     CLIError
         For an unknown kind or key, a malformed item or a value of the wrong type.
+
+    Examples
+    --------
+    >>> from jacobidiff.cli import parse_filter_spec
+    >>> spec = parse_filter_spec("central:kappa=2,q=2,T=0.2")
+    >>> spec.kind, spec.params
+    ('central', (('kappa', 2.0), ('q', 2), ('T', 0.2)))
+    >>> spec.build(fs=100.0, order=1).ntaps
+    21
     """
     kind, _, rest = text.partition(":")
     raw: dict[str, Any] = {}
@@ -308,37 +318,108 @@ def stopband_max_db(filt: Filter, cutoff: float) -> float:
     return -math.inf if peak == 0 else 20.0 * math.log10(peak)
 
 
-def filter_metrics(filt: Filter, name: str | None = None) -> dict[str, Any]:
+@dataclass(frozen=True)
+class FilterMetrics:
+    """Figures of merit of one filter, as reported by ``compare`` (``None``: not defined).
+
+    Attributes
+    ----------
+    name : str
+        Label of the filter.
+    order : int
+        Derivative order ``n``.
+    fs : float
+        Sampling rate in Hz.
+    cutoff_hz : float
+        ``-3dB`` cutoff in Hz (:func:`jacobidiff.cutoff.cutoff`).
+    delay_s : float
+        Seconds between an output's time stamp and the instant it estimates.
+    ntaps, lead : int or None
+        Number of taps and of future samples (``None`` for IIR filters).
+    exactness_degree : int or None
+        Largest polynomial degree reproduced exactly (FIR only).
+    noise_l1 : float or None
+        ``sum |h_k|`` (FIR only), units ``s^-n``.
+    noise_l2 : float
+        ``sqrt(sum h_k^2)``: from the taps, or by Parseval for IIR filters
+        (:func:`noise_l2_parseval`).
+    noise_l2_method : {"taps", "parseval"}
+        How :attr:`noise_l2` was obtained.
+    stopband_max_db : float or None
+        :func:`stopband_max_db` at :attr:`cutoff_hz`.
+    first_lobe_db, first_lobe_hz, rolloff_db_per_decade, overshoot_db : float or None
+        From :func:`jacobidiff.shape_metrics` (dB relative to ``A(0+)``).
+    """
+
+    name: str
+    order: int
+    fs: float
+    cutoff_hz: float
+    delay_s: float
+    ntaps: int | None
+    lead: int | None
+    exactness_degree: int | None
+    noise_l1: float | None
+    noise_l2: float
+    noise_l2_method: str
+    stopband_max_db: float | None
+    first_lobe_db: float | None
+    first_lobe_hz: float | None
+    rolloff_db_per_decade: float | None
+    overshoot_db: float | None
+
+    def as_dict(self) -> dict[str, Any]:
+        """The fields as a JSON-ready dict (``None`` for undefined values)."""
+        return dataclasses.asdict(self)
+
+
+def filter_metrics(filt: Filter, name: str | None = None) -> FilterMetrics:
     """Cutoff, delay, taps, exactness, noise gains and stopband figures of ``filt``.
 
-    Keys: ``name``, ``order``, ``fs`` (Hz), ``cutoff_hz`` (-3 dB), ``delay_s``, ``ntaps``
-    (``None`` for IIR), ``lead`` (future samples, FIR), ``exactness_degree``, ``noise_l1``
-    (``sum|h|``, FIR only), ``noise_l2`` (``sqrt(sum h^2)``: from the taps, or by Parseval
-    for IIR filters, see ``noise_l2_method``), ``stopband_max_db``
-    (:func:`stopband_max_db`), ``first_lobe_db``, ``first_lobe_hz``,
-    ``rolloff_db_per_decade`` and ``overshoot_db`` (:func:`jacobidiff.shape_metrics`).
-    Non-finite values are ``None``. ``name`` defaults to ``filt.name``.
+    Parameters
+    ----------
+    filt : Filter
+        Any filter of the project (FIR or IIR).
+    name : str, optional
+        Label (default ``filt.name``).
+
+    Returns
+    -------
+    FilterMetrics
+        Non-finite values (e.g. the first lobe of a monotone stopband) are ``None``.
+
+    Examples
+    --------
+    >>> from jacobidiff import SavitzkyGolay
+    >>> from jacobidiff.cli import filter_metrics
+    >>> m = filter_metrics(SavitzkyGolay(1, 21, 3).realize(100.0))
+    >>> m.ntaps, m.exactness_degree, round(m.cutoff_hz, 3), m.noise_l2_method
+    (21, 4, 5.992, 'taps')
     """
     from .cutoff import shape_metrics
     from .filters import FIRFilter
 
     fc = filt.cutoff()
     shape = shape_metrics(filt)
-    out: dict[str, Any] = {"name": name or filt.name, "order": filt.order, "fs": filt.fs,
-                           "cutoff_hz": fc, "delay_s": filt.delay}
+    ntaps: int | None
+    lead: int | None
+    degree: int | None
     if isinstance(filt, FIRFilter):
         b = filt.error_bounds()
-        out.update(ntaps=filt.ntaps, lead=filt.lead, exactness_degree=b.exactness_degree,
-                   noise_l1=b.noise_l1, noise_l2=b.noise_l2, noise_l2_method="taps")
+        ntaps, lead, degree = filt.ntaps, filt.lead, b.exactness_degree
+        l1, l2, method = b.noise_l1, b.noise_l2, "taps"
     else:
-        out.update(ntaps=None, lead=None, exactness_degree=None, noise_l1=None,
-                   noise_l2=noise_l2_parseval(filt), noise_l2_method="parseval")
-    out.update(stopband_max_db=_finite_or_none(stopband_max_db(filt, fc)),
-               first_lobe_db=_finite_or_none(shape.first_lobe_db),
-               first_lobe_hz=_finite_or_none(shape.first_lobe_hz),
-               rolloff_db_per_decade=_finite_or_none(shape.rolloff_db_per_decade),
-               overshoot_db=_finite_or_none(shape.overshoot_db))
-    return out
+        ntaps = lead = degree = None
+        l1, l2, method = None, noise_l2_parseval(filt), "parseval"
+    return FilterMetrics(
+        name=name or filt.name, order=filt.order, fs=filt.fs, cutoff_hz=fc,
+        delay_s=filt.delay, ntaps=ntaps, lead=lead, exactness_degree=degree, noise_l1=l1,
+        noise_l2=l2, noise_l2_method=method,
+        stopband_max_db=_finite_or_none(stopband_max_db(filt, fc)),
+        first_lobe_db=_finite_or_none(shape.first_lobe_db),
+        first_lobe_hz=_finite_or_none(shape.first_lobe_hz),
+        rolloff_db_per_decade=_finite_or_none(shape.rolloff_db_per_decade),
+        overshoot_db=_finite_or_none(shape.overshoot_db))
 
 
 def _fmt(x: Any, spec: str = ".6g") -> str:
@@ -418,13 +499,12 @@ def design_report(d: Design) -> dict[str, Any]:
         "neighbour_cutoffs_hz": [_finite_or_none(c) for c in d.step_cutoffs],
         "asymptotic_cutoff_hz": _finite_or_none(d.asymptotic_cutoff),
         "T_s": d.T, "N": d.N, "ntaps": d.filter.ntaps, "lead": d.filter.lead,
-        "delay_s": d.delay, "exactness_degree": m["exactness_degree"],
-        "noise_l1": m["noise_l1"], "noise_l2": m["noise_l2"],
+        "delay_s": d.delay, "exactness_degree": m.exactness_degree,
+        "noise_l1": m.noise_l1, "noise_l2": m.noise_l2,
         "truncation_moment": d.bounds.truncation_moment(),
-        "stopband_max_db": m["stopband_max_db"], "first_lobe_db": m["first_lobe_db"],
-        "first_lobe_hz": m["first_lobe_hz"],
-        "rolloff_db_per_decade": m["rolloff_db_per_decade"],
-        "overshoot_db": m["overshoot_db"],
+        "stopband_max_db": m.stopband_max_db, "first_lobe_db": m.first_lobe_db,
+        "first_lobe_hz": m.first_lobe_hz, "rolloff_db_per_decade": m.rolloff_db_per_decade,
+        "overshoot_db": m.overshoot_db,
     }
 
 
@@ -492,7 +572,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     filters = [s.build(fs, order) for s in specs]
     labels = [s.label or f.name for s, f in zip(specs, filters, strict=True)]
     rows = [filter_metrics(f, name) for f, name in zip(filters, labels, strict=True)]
-    result: dict[str, Any] = {"fs": fs, "filters": rows}
+    result: dict[str, Any] = {"fs": fs, "filters": [r.as_dict() for r in rows]}
     if args.plot:
         result["plot"] = str(_save_bode(filters, args.plot, title=f"fs = {fs:g} Hz",
                                            labels=labels))
@@ -503,18 +583,17 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             "stop dB", "lobe dB", "dB/dec"]
     table = [head]
     for i, r in enumerate(rows, 1):
-        table.append([str(i), _fmt(r["cutoff_hz"], ".5g"), _fmt(r["delay_s"], ".5g"),
-                      _fmt(r["ntaps"]), _fmt(r["exactness_degree"]), _fmt(r["noise_l1"], ".5g"),
-                      _fmt(r["noise_l2"], ".5g") + ("*" if r["noise_l2_method"] == "parseval"
-                                                    else ""),
-                      _fmt(r["stopband_max_db"], ".1f"), _fmt(r["first_lobe_db"], ".1f"),
-                      _fmt(r["rolloff_db_per_decade"], ".1f")])
+        table.append([str(i), _fmt(r.cutoff_hz, ".5g"), _fmt(r.delay_s, ".5g"),
+                      _fmt(r.ntaps), _fmt(r.exactness_degree), _fmt(r.noise_l1, ".5g"),
+                      _fmt(r.noise_l2, ".5g") + ("*" if r.noise_l2_method == "parseval" else ""),
+                      _fmt(r.stopband_max_db, ".1f"), _fmt(r.first_lobe_db, ".1f"),
+                      _fmt(r.rolloff_db_per_decade, ".1f")])
     widths = [max(len(row[j]) for row in table) for j in range(len(head))]
     for row in table:
         print("  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)))
     for i, r in enumerate(rows, 1):
-        print(f"{i}: {r['name']}")
-    if any(r["noise_l2_method"] == "parseval" for r in rows):
+        print(f"{i}: {r.name}")
+    if any(r.noise_l2_method == "parseval" for r in rows):
         print("*: IIR filter, noise l2 from its response (Parseval)")
     if args.plot:
         print(f"wrote {result['plot']}")

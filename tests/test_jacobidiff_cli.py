@@ -231,7 +231,18 @@ def test_stopband_level_against_direct_dft() -> None:
     level = 20 * np.log10(np.max(np.abs(h) / (2 * np.pi * grid) / ref))
     assert stopband_max_db(f, fc) == pytest.approx(level, abs=1e-3)
     m = filter_metrics(f)
-    assert m["stopband_max_db"] >= m["first_lobe_db"] - 1e-6
+    assert m.stopband_max_db is not None and m.first_lobe_db is not None
+    assert m.stopband_max_db >= m.first_lobe_db - 1e-6
+    assert m.as_dict()["noise_l2"] == m.noise_l2
+
+
+def test_docstring_examples() -> None:
+    import doctest
+
+    import jacobidiff.cli
+
+    result = doctest.testmod(jacobidiff.cli, optionflags=doctest.ELLIPSIS)
+    assert result.failed == 0 and result.attempted >= 4
 
 
 # --------------------------------------------------------------------------------------
