@@ -840,6 +840,12 @@ each estimate refers to, t_i - delay) then one derivative estimate per signal co
 """
 
 
+def _wrap(text: str) -> str:
+    import textwrap
+
+    return textwrap.fill(text, width=88)
+
+
 def _add_jacobi_options(p: argparse.ArgumentParser, *, cutoff_required: bool) -> None:
     g = p.add_argument_group("Jacobi design (tuned to --cutoff)")
     g.add_argument("--order", type=int, default=1, help="derivative order n (default 1)")
@@ -873,9 +879,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     design = sub.add_parser(
         "design", help="tune a Jacobi differentiator to a cutoff and print its design table",
-        description="Choose the window of a Jacobi differentiator so that its realized "
+        description=_wrap("Choose the window of a Jacobi differentiator so that its realized "
                     "-3 dB cutoff is closest to --cutoff, and report window, taps, delay, "
-                    "exactness, noise gains and stopband level.",
+                    "exactness, noise gains and stopband level."),
         epilog=_DESIGN_EPILOG, formatter_class=raw)
     design.add_argument("--fs", type=float, required=True, help="sampling rate in Hz")
     _add_jacobi_options(design, cutoff_required=True)
@@ -888,8 +894,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     compare = sub.add_parser(
         "compare", help="compare several filters: metrics table and one Bode plot",
-        description="Realize the filters given by --filter and/or --spec at --fs and "
-                    "report cutoff, delay, taps, exactness, noise gains and stopband level.",
+        description=_wrap("Realize the filters given by --filter and/or --spec at --fs and "
+                    "report cutoff, delay, taps, exactness, noise gains and stopband level."),
         epilog=_COMPARE_EPILOG, formatter_class=raw)
     compare.add_argument("--filter", action="append", metavar="SPEC",
                          help='filter spec "kind:key=value,..." (repeatable)')
@@ -903,8 +909,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     apply = sub.add_parser(
         "apply", help="differentiate the columns of a CSV/NPY file",
-        description="Estimate the derivative of each signal column; the output has the "
-                    "instants the estimates refer to and the estimates.",
+        description=_wrap("Estimate the derivative of each signal column; the output has the "
+                    "instants the estimates refer to and the estimates."),
         epilog=_APPLY_EPILOG, formatter_class=raw)
     apply.add_argument("input", help="input .csv or .npy file")
     apply.add_argument("--fs", type=float, default=None,
@@ -924,8 +930,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     demo = sub.add_parser(
         "demo", help="tune a differentiator to a cutoff and write its Bode comparison PNG",
-        description="Design a Jacobi differentiator for a target -3 dB cutoff, tune a "
-                    "Butterworth + difference to the same cutoff, and write both Bode plots.",
+        description=_wrap("Design a Jacobi differentiator for a target -3 dB cutoff, tune a "
+                    "Butterworth + difference to the same cutoff, and write both Bode plots."),
         epilog="example:\n  jacobidiff demo --order 1 --cutoff 5 --out bode.png",
         formatter_class=raw)
     demo.add_argument("--order", type=int, default=2, help="derivative order (default 2)")
