@@ -275,11 +275,27 @@ def _floats(text: str | None, option: str) -> list[float] | None:
     return values
 
 
+def _ints(text: str, option: str, low: int) -> list[int]:
+    """``"10-20"`` (inclusive range) or ``"0,1,2"``."""
+    try:
+        if "-" in text:
+            a, b = (int(v) for v in text.split("-"))
+            values = list(range(a, b + 1))
+        else:
+            values = [int(v) for v in text.split(",")]
+    except ValueError:
+        raise CLIError(f"{option} must be integers like 10-20 or 0,1,2, got {text!r}") from None
+    if not values or min(values) < low:
+        raise CLIError(f"{option} must be a non-empty set of integers >= {low}, got {text!r}")
+    return values
+
+
 # --- identify ---------------------------------------------------------------------------
 
 #: Options of column data only (default ``None``), rejected with ``--dataset emps``.
 _COLUMN_OPTIONS: tuple[str, ...] = ("robot", "time", "fs", "position", "torque", "cutoff",
-                                    "decimation", "trim", "intervals", "offsets")
+                                    "decimation", "trim", "intervals", "offsets",
+                                    "true_parameters")
 #: Options of the EMPS pipeline only, rejected with column data.
 _EMPS_OPTIONS: tuple[str, ...] = ("matlab_compat", "validate", "simulate")
 
@@ -351,7 +367,8 @@ def _identify_columns(args: argparse.Namespace) -> int:
     if args.model == "mf-power":
         from modfunc import Bank
 
-        bank = Bank.normalized_jmf(1.0)
+        bank = Bank.normalized_jmf(1.0, l=_ints(args.mf_l, "--mf-l", 1),
+                                   k=_ints(args.mf_k, "--mf-k", 0))
         if intervals is None:
             intervals = [0.5, 1.0]
     bar.step("build + solve")
@@ -367,12 +384,26 @@ def _identify_columns(args: argparse.Namespace) -> int:
             raise CLIError(f"--intervals: the energy model takes one interval length, got "
                            f"{args.intervals!r}")
         ivs = intervals[0]
+    truth = None
+    if args.true_parameters is not None:
+        try:
+            truth = [float(v) for v in args.true_parameters.split(",")]
+        except ValueError:
+            raise CLIError(f"--true-parameters must be comma-separated numbers, got "
+                           f"{args.true_parameters!r}") from None
+        if len(truth) != robot.n_parameters:
+            raise CLIError(f"--true-parameters must give {robot.n_parameters} values "
+                           f"({', '.join(robot.parameter_names)}), got {len(truth)}")
     res = identify(data, robot, args.model, filters=filters, bank=bank, lsq=args.method,
                    decimation=decimation, intervals=ivs, trim=trim)
     bar.step("done")
     bar.close()
     out = _columns_report(args, path, robot, res, finfo, fs, data.n_samples, time_label,
                           qn, tn, decimation, trim, intervals)
+    if truth is not None:
+        for p, x in zip(out["parameters"].values(), truth, strict=True):
+            p["true"] = x
+            p["error_percent"] = 100.0 * (p["estimate"] - x) / x if x != 0 else None
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
@@ -418,13 +449,19 @@ def _columns_table(out: dict[str, Any]) -> str:
     else:
         filt = (f"Butterworth order {d['filter_order']} at {d['butterworth_cutoff_hz']:g} Hz "
                 f"(zero phase) + central differences")
+    truth = any("true" in p for p in out["parameters"].values())
     lines = [f"{out['model'].upper()}-{out['method'].upper()}  robot: {out['robot']}  "
              f"data: {out['data']}  ({out['n_samples']} samples at {out['fs']:g} Hz)",
              f"differentiator: {filt}",
-             f"{'parameter':<10} {'unit':<10} {'estimate':>12} {'std':>10} {'rel. std %':>10}"]
+             f"{'parameter':<10} {'unit':<10} {'estimate':>12} {'std':>10} {'rel. std %':>10}"
+             + (f" {'true':>12} {'error %':>9}" if truth else "")]
     for name, p in out["parameters"].items():
-        lines.append(f"{name:<10} {p['unit']:<10} {p['estimate']:>12.6g} {p['std']:>10.4g} "
-                     f"{p['relative_std_percent']:>10.4g}")
+        row = (f"{name:<10} {p['unit']:<10} {p['estimate']:>12.6g} {p['std']:>10.4g} "
+               f"{p['relative_std_percent']:>10.4g}")
+        if truth:
+            err = p["error_percent"]
+            row += f" {p['true']:>12.6g} " + (f"{err:>9.3g}" if err is not None else f"{'-':>9}")
+        lines.append(row)
     lines.append(f"cond(W) = {out['cond']:.4g}   ||Y-WX||/||Y|| = "
                  f"{out['relative_residual_percent']:.4g} %   equations = "
                  f"{out['n_equations']}")
@@ -725,6 +762,14 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--intervals", default=None, metavar="S[,S...]",
                        help="column data: interval length(s) in s for energy (one) and "
                             "mf-power (default 0.5,1.0)")
+    ident.add_argument("--mf-l", default="10-20", metavar="L",
+                       help="column data, mf-power: exponents l of the normalized JMF bank "
+                            "(2.9), a range like 10-20 or a list (default 10-20)")
+    ident.add_argument("--mf-k", default="0,1,2", metavar="K",
+                       help="mf-power: indices k of the bank (default 0,1,2)")
+    ident.add_argument("--true-parameters", default=None, metavar="X1,X2,...",
+                       help="column data: known parameters (e.g. from simulate); adds their "
+                            "values and the errors in %% to the output")
     ident.add_argument("--matlab-compat", action="store_true",
                        help="EMPS: MATLAB filtfilt padding and decimate sample phase, std(e) "
                             "as residual scale (reproduces the published values); default: "

@@ -263,6 +263,15 @@ def test_round_trip_1r_npz_with_noise_mf_power(tmp_path: Path) -> None:
     err = 100 * (_estimates(out) - X) / X
     assert abs(err[0]) < 0.5 and np.max(np.abs(err[1:])) < 5.0, err
     assert out["method"] == "wls" and out["intervals_s"] == [0.5, 1.0]
+    # a smaller bank (l = 12..14, k = 1: 3 functions instead of 33) and the known values
+    small = _json(_robid("identify", "--robot", "1r", "--data", str(path), "--model",
+                         "mf-power", "--differentiator", "jacobi", "--cutoff", "4",
+                         "--mf-l", "12-14", "--mf-k", "1", "--true-parameters", "3,0.4,0.5",
+                         "--json"))
+    assert small["n_equations"] * 33 == out["n_equations"] * 3
+    for p, x in zip(small["parameters"].values(), X, strict=True):
+        assert p["true"] == x
+        assert p["error_percent"] == pytest.approx(100 * (p["estimate"] - x) / x)
 
 
 def test_round_trip_power_snr_kind(tmp_path: Path) -> None:
@@ -385,6 +394,10 @@ def test_malformed_column_files(tmp_path: Path, capsys: pytest.CaptureFixture[st
     (("--robot", "2r", "--fs", "-1"), "--fs must be a positive sampling rate"),
     (("--robot", "2r", "--cutoff", "abc"), "invalid float value: 'abc'"),
     (("--robot", "7r"), "invalid choice: '7r'"),
+    (("--robot", "2r", "--model", "mf-power", "--mf-l", "a-b"), "--mf-l must be integers"),
+    (("--robot", "2r", "--model", "mf-power", "--mf-k", "-1"), "--mf-k must be"),
+    (("--robot", "2r", "--true-parameters", "1,2"), "must give 8 values (ZZ1R, ZZ2"),
+    (("--robot", "2r", "--true-parameters", "1,x"), "--true-parameters must be comma"),
     (("--robot", "2r", "--lsq", "svd"), "invalid choice: 'svd'"),
 ])
 def test_identify_bad_options(capsys: pytest.CaptureFixture[str], good_npz: Path,
