@@ -77,7 +77,7 @@ class _Progress:
 
         _Progress._open.append(self)
         self._bar = tqdm(total=total, desc=desc, file=sys.stderr, leave=False,
-                         bar_format="{desc}: {n_fmt}/{total_fmt} [{elapsed}] {postfix}")
+                         bar_format="{desc}: {n_fmt}/{total_fmt} [{elapsed}]{postfix}")
 
     def step(self, next_stage: str) -> None:
         if self._bar is not None:
