@@ -148,6 +148,9 @@ def _tune_window(kind: str, order: int, target: float, fs: float, kappa: float, 
 
     guess = max(n_min, round(c * fs / target))
     guess += (-guess) % step
+    # realize once outside the search so that a configuration error (a rule the kind does
+    # not offer, a weight singular for the rule) reaches the user with its own message
+    _make(kind, order, kappa, mu, q, xi, guess).fir(fs, rule)  # type: ignore[arg-type]
     N = guess
     # walk until the target is bracketed: fc(N) >= target >= fc(N + step)
     for _ in range(100000):

@@ -136,3 +136,10 @@ def test_design_picks_the_closest_window(order: int, kind: str, ratio: float, ka
         if not math.isnan(other):
             assert abs(dsg.cutoff - target) <= abs(other - target) * (1 + 1e-12)
     assert dsg.asymptotic_cutoff > 0
+
+
+def test_configuration_errors_keep_their_own_message() -> None:
+    with pytest.raises(ValueError, match="'midpoint' is not available for central"):
+        design(order=1, cutoff=8.0, fs=100.0, kind="central", rule="midpoint")
+    with pytest.raises(ValueError, match="singular"):
+        design(order=1, cutoff=8.0, fs=100.0, kind="causal", kappa=-0.5, rule="trapezoidal")
