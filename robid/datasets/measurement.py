@@ -32,14 +32,16 @@ def uniform_period(t: ArrayLike, *, name: str = "t") -> float:
         raise ValueError(f"{name} must be finite; found {float(arr[bad])!r} at sample {bad}")
     period = (arr[-1] - arr[0]) / (arr.size - 1)
     if not period > 0:
-        raise ValueError(f"{name} must be increasing, got t[0]={arr[0]!r}, t[-1]={arr[-1]!r}")
+        raise ValueError(f"{name} must be increasing, got t[0]={float(arr[0])!r}, "
+                         f"t[-1]={float(arr[-1])!r}")
     steps = np.diff(arr)
     dev = np.abs(steps - period) / period
     worst = int(np.argmax(dev))
     if dev[worst] > TIME_STEP_TOL:
         raise ValueError(
             f"{name} is not uniformly sampled: step {worst} -> {worst + 1} is "
-            f"{steps[worst]!r} s, mean step {period!r} s (relative deviation {dev[worst]:.3g} > "
+            f"{float(steps[worst])!r} s, mean step {float(period)!r} s (relative deviation "
+            f"{dev[worst]:.3g} > "
             f"{TIME_STEP_TOL:g})")
     return float(period)
 
