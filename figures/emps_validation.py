@@ -11,6 +11,7 @@ Run from the repository root: ``.venv/bin/python figures/emps_validation.py``.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -28,7 +29,11 @@ from robid.pipelines.emps_simulation import simulate_closed_loop, simulation_err
 OUT = Path(__file__).resolve().parent
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
+    parser.add_argument("--out", type=Path, default=OUT, help="output directory (figures/)")
+    out = parser.parse_args(argv).out
+    out.mkdir(parents=True, exist_ok=True)
     run1 = load_emps(find_emps_file("DATA_EMPS.mat"))
     run2 = load_emps(find_emps_file("DATA_EMPS_PULSES.mat"))
     ident = identify(run1)
@@ -48,7 +53,7 @@ def main() -> int:
     ax2.set_ylabel("error (N)")
     ax2.set_xlabel("time (s)")
     fig.tight_layout()
-    fig.savefig(OUT / "emps_cross_test.png", dpi=120)
+    fig.savefig(out / "emps_cross_test.png", dpi=120)
     plt.close(fig)
 
     ref = ButterworthCentralDifference()
@@ -74,13 +79,13 @@ def main() -> int:
     fig.suptitle("Closed-loop re-simulation with the IDIM-OLS parameters "
                  f"M={X[0]:.2f} kg, Fv={X[1]:.2f} N s/m, Fc={X[2]:.2f} N, OF={X[3]:.2f} N")
     fig.tight_layout()
-    fig.savefig(OUT / "emps_resimulation.png", dpi=110)
+    fig.savefig(out / "emps_resimulation.png", dpi=110)
     plt.close(fig)
     print(f"cross test {ct.relative_residual_percent:.4f} %, cond {ct.cond:.4f}")
     for name, run in (("estimation", run1), ("validation", run2)):
         e = simulation_errors(simulate_closed_loop(run, X), run, ref)
         print(name, {k: round(v, 4) for k, v in e.as_dict().items()})
-    print(f"wrote {OUT / 'emps_cross_test.png'} and {OUT / 'emps_resimulation.png'}")
+    print(f"wrote {out / 'emps_cross_test.png'} and {out / 'emps_resimulation.png'}")
     return 0 if np.isfinite(ct.relative_residual) else 1
 
 

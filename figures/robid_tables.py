@@ -156,7 +156,10 @@ def _plot_noisy(res: dict[str, Any], path: Path) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--quick", action="store_true",
+                        help="reduced studies; the docs tables are then left alone")
+    parser.add_argument("--out", type=Path, default=ROOT / "figures",
+                        help="output directory of the PNGs (default figures/)")
     args = parser.parse_args()
     res = {n: STUDIES[n].run(quick=args.quick) for n in
            ("table-2.2", "table-4.2", "table-4.3", "table-2.1", "pendulum", "noisy-4.2-4.3")}
@@ -172,12 +175,14 @@ def main() -> None:
         "### Pendulum (§2.2.3)", _md_pendulum(res["pendulum"]),
         "### Noisy Tables 4.2 / 4.3", _md_noisy(res["noisy-4.2-4.3"]),
     ])
-    doc = ROOT / "docs" / "robid.md"
-    text = doc.read_text()
-    a, b = text.index(BEGIN) + len(BEGIN), text.index(END)
-    doc.write_text(text[:a] + "\n\n" + body + "\n\n" + text[b:])
-    _plot(res["table-4.2"], res["table-4.3"], ROOT / "figures" / "robid_table_4x.png")
-    _plot_noisy(res["noisy-4.2-4.3"], ROOT / "figures" / "robid_noisy.png")
+    if not args.quick:  # the published tables are the full studies
+        doc = ROOT / "docs" / "robid.md"
+        text = doc.read_text()
+        a, b = text.index(BEGIN) + len(BEGIN), text.index(END)
+        doc.write_text(text[:a] + "\n\n" + body + "\n\n" + text[b:])
+    args.out.mkdir(parents=True, exist_ok=True)
+    _plot(res["table-4.2"], res["table-4.3"], args.out / "robid_table_4x.png")
+    _plot_noisy(res["noisy-4.2-4.3"], args.out / "robid_noisy.png")
 
 
 if __name__ == "__main__":
