@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .measurement import Measurement, uniform_period
+from .measurement import Measurement, UniformlySampled, uniform_period
 
 #: Signals every EMPS file holds, one value per sample.
 SIGNALS: tuple[str, ...] = ("t", "qm", "qg", "vir")
@@ -39,7 +39,7 @@ FILES: tuple[str, ...] = ("DATA_EMPS.mat", "DATA_EMPS_PULSES.mat")
 
 
 @dataclass(frozen=True, eq=False)
-class EMPSRun:
+class EMPSRun(UniformlySampled):
     """One EMPS experiment, as stored in the benchmark files.
 
     Attributes
@@ -88,21 +88,6 @@ class EMPSRun:
             if not np.isfinite(value):
                 raise ValueError(f"{self.source or 'EMPSRun'}: {key} must be finite, got {value!r}")
             object.__setattr__(self, key, value)
-
-    @property
-    def Ts(self) -> float:
-        """Sampling period in seconds, ``(t[-1] - t[0]) / (samples - 1)``."""
-        return uniform_period(self.t)
-
-    @property
-    def fs(self) -> float:
-        """Sampling rate in Hz."""
-        return 1.0 / self.Ts
-
-    @property
-    def n_samples(self) -> int:
-        """Number of samples."""
-        return int(self.t.size)
 
     @property
     def force(self) -> NDArray[np.float64]:

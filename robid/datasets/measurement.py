@@ -60,8 +60,29 @@ def _column_block(name: str, x: ArrayLike, length: int) -> NDArray[np.float64]:
     return arr
 
 
+class UniformlySampled:
+    """Sampling period, rate and length of a record with uniform time stamps ``t``."""
+
+    t: NDArray[np.float64]
+
+    @property
+    def Ts(self) -> float:
+        """Sampling period in seconds, ``(t[-1] - t[0]) / (samples - 1)``."""
+        return uniform_period(self.t)
+
+    @property
+    def fs(self) -> float:
+        """Sampling rate in Hz."""
+        return 1.0 / self.Ts
+
+    @property
+    def n_samples(self) -> int:
+        """Number of samples."""
+        return int(self.t.size)
+
+
 @dataclass(frozen=True, eq=False)
-class Measurement:
+class Measurement(UniformlySampled):
     """Uniformly sampled joint positions and joint forces/torques of one experiment.
 
     Parameters
@@ -108,21 +129,6 @@ class Measurement:
         object.__setattr__(self, "t", t)
         object.__setattr__(self, "q", q)
         object.__setattr__(self, "tau", tau)
-
-    @property
-    def Ts(self) -> float:
-        """Sampling period in seconds (mean step of :attr:`t`)."""
-        return uniform_period(self.t)
-
-    @property
-    def fs(self) -> float:
-        """Sampling rate in Hz."""
-        return 1.0 / self.Ts
-
-    @property
-    def n_samples(self) -> int:
-        """Number of samples."""
-        return int(self.t.size)
 
     @property
     def n_joints(self) -> int:
