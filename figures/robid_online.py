@@ -54,7 +54,8 @@ def iterative_figure(quick: bool, out: Path) -> Path:
             ax.legend(fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("t (s)")
-    fig.suptitle("IDIM-ILIC (§3.4): IDIM every 3 s on 4.5 s, causal Jacobi filters")
+    fig.suptitle("IDIM-ILIC (§3.4): IDIM at 4.5 s, then every 3 s on the last 4.5 s; causal "
+                 "Jacobi kappa=0.94, mu=0, q=3, T=0.05/0.1/0.15 s")
     fig.tight_layout()
     path = out / "robid_online_iterative.png"
     fig.savefig(path, dpi=90 if quick else 120)

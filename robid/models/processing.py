@@ -138,6 +138,64 @@ class FilterSet:
         return central_difference(self.fs)
 
 
+@dataclass(frozen=True, eq=False)
+class HeldInput:
+    """A filter applied to a zero-order-hold signal: the same taps, delay less ``Ts / 2``.
+
+    A digital controller holds its command ``u_k`` over ``[t_k, t_k + Ts)``, so the
+    applied torque is a staircase. The taps of a differentiator approximate its integral
+    against a continuous kernel; on a staircase that integral is
+    ``sum_k u_k int_{t_k}^{t_k+Ts} g``, the sample sum moved by half a period. An estimate
+    computed from held samples therefore refers to the instant ``Ts / 2`` later than the
+    wrapped filter's delay says. Ignoring it misaligns the torque with the states by half
+    a sample, which is enough to bias the small parameters of a 1 kHz closed-loop IDIM by
+    tens of percent (``tests/test_robid_online_iterative.py``).
+
+    Parameters
+    ----------
+    filter : DerivativeFilter
+        The filter applied to the held samples.
+
+    Examples
+    --------
+    >>> from jacobidiff import CausalJacobi
+    >>> f = CausalJacobi(0, 0.94, 0.0, 1, T=0.1).fir(1000.0)
+    >>> round((f.delay - HeldInput(f).delay) * 1000.0, 12)
+    0.5
+    """
+
+    filter: DerivativeFilter
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.filter, DerivativeFilter):
+            raise TypeError(f"filter must be a filter with fs, order, delay and apply(); got "
+                            f"{type(self.filter).__name__}")
+
+    @property
+    def fs(self) -> float:
+        """Sampling rate in Hz."""
+        return float(self.filter.fs)
+
+    @property
+    def order(self) -> int:
+        """Derivative order."""
+        return int(self.filter.order)
+
+    @property
+    def delay(self) -> float:
+        """Delay of the wrapped filter less half a sampling period (s)."""
+        return float(self.filter.delay) - 0.5 / self.fs
+
+    @property
+    def ntaps(self) -> int:
+        """Taps of the wrapped filter (1 if it does not say)."""
+        return int(getattr(self.filter, "ntaps", 1))
+
+    def apply(self, x: ArrayLike, axis: int = 0) -> Any:
+        """The wrapped filter's output (only the time stamp differs)."""
+        return self.filter.apply(x, axis=axis)
+
+
 def central_difference(fs: float) -> DerivativeFilter:
     """The Euler central difference ``(x[i+1] - x[i-1]) / (2 Ts)`` (2.12) as a FIR filter."""
     from jacobidiff import FIRFilter

@@ -8,12 +8,14 @@ The controller is the computed torque (3.18) with the *current* estimate ``X_hat
 (§3.4.2). Every ``period`` seconds the IDIM is re-solved by ordinary least squares on the
 last ``window`` seconds of measurements, with causal Jacobi differentiators for ``q``,
 ``qd``, ``qdd`` and the torque, and the estimates shifted onto one time line by their
-known delays (:func:`robid.models.processing.estimate_states`). The filters need their
-own window of history, so a solve at ``t`` uses the measurements of
-``[t - window - T_max, t]`` (``T_max`` the longest filter window) and yields rows for the
-estimated instants ``[t - window - T_max + T_max, t - d_2]`` once enough data exist; the
-first solve happens at the first multiple of ``period`` with a full window (6 s with
-the source's 3 s / 4.5 s / 0.9 s).
+known delays (:func:`robid.models.processing.estimate_states`). A solve at ``t`` uses
+the measurements of ``[t - window, t]``; the filters need their own window of history,
+so its rows are the estimated instants ``[t - window + T_max - d, t - d]`` (``T_max`` the
+longest filter window, ``d`` the largest delay). The first solve is at ``first``
+(default: ``window``, the first instant with a whole window of measurements; the source
+drives the robot "for the previous 4.5 seconds" with the initial estimate), then every
+``period``: 4.5, 7.5, 10.5, 13.5 s ... with the source's 4.5 s / 3 s. An abrupt change
+at 9 s is then seen alone by the window ``[9, 13.5]``: one estimation window after it.
 
 :func:`causal_jacobi_filters` builds the source's set: ``kappa = 0.94``, ``mu = 0``,
 windows 0.1 / 0.5 / 0.9 s for orders 0 / 1 / 2, ``q = 1`` at the optimal ``xi``: the
@@ -22,14 +24,14 @@ delays 0.0348 / 0.182 / 0.339 s that the source quotes for "q = 2" (SPEC §2 err
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from jacobidiff import _validation as check
 
-from ..models.processing import FilterSet, estimate_states
+from ..models.processing import FilterSet, HeldInput, estimate_states
 from ..models.system import LinearSystem
 from ..robots.base import RobotModel
 from .loop import Array, BackwardDifference, MeasuredRun
@@ -98,6 +100,23 @@ class IterativeIDIMController:
         friction switches sign from sample to sample (stick-slip chattering of the
         simulated robot) and ``Fs_j sign(qd_j)`` with the estimated velocity is wrong.
         ``0`` keeps every sample (the source's procedure).
+    reversal_guard : float
+        Also drop the equation of joint ``j`` within this many seconds of every sign
+        change of its estimated velocity and of every sample dropped by ``min_speed``
+        (ours). The Coulomb torque ``Fs_j sign(qd_j)`` jumps by ``2 Fs_j`` there; the
+        filtered torque spreads the jump over the torque filter's window while the
+        regressor switches at one instant, so every row within a filter window of the
+        reversal is inconsistent. A guard of the longest filter window removes them all.
+        ``0`` keeps them (the source's procedure).
+    first : float, optional
+        Instant of the first identification in s (default ``window``).
+    held_torque : bool
+        The recorded torque is the command held over each period (a digital loop), so its
+        estimates refer to half a period later than the torque filter's delay
+        (:class:`robid.models.processing.HeldInput`). ``True`` (default) corrects the time
+        line; ``False`` treats the samples as instantaneous values (the source says
+        nothing). On the 2R at 1 kHz the half-sample misalignment alone biases ``Fv1``
+        by about 20 % and ``LMY2`` by about 10 %.
     reject_non_physical : bool
         Keep the previous estimate when the new one gives an inertia matrix that is not
         positive definite on a grid of configurations (a safeguard of ours: such a model
@@ -117,6 +136,10 @@ class IterativeIDIMController:
     exclude_updates: bool = True
     min_speed: float = 0.0
     reject_non_physical: bool = True
+    reversal_guard: float = 0.0
+    first: float | None = None
+    held_torque: bool = True
+    reset_integral: bool = False
 
     def __post_init__(self) -> None:
         n = self.robot.n_joints
@@ -124,16 +147,26 @@ class IterativeIDIMController:
         self.period = check.real("period", self.period, low=0.0, low_open=True)
         self.min_speed = check.real("min_speed", self.min_speed, low=0.0)
         self.window = check.real("window", self.window, low=0.0, low_open=True)
+        self.reversal_guard = check.real("reversal_guard", self.reversal_guard, low=0.0)
+        self.first = check.real("first", self.window if self.first is None else self.first,
+                                low=0.0)
         check.choice("lsq", self.lsq, ("ols", "wls"))
         self.X_hat = self.robot._params(self.X0).copy()
         self._kp = np.broadcast_to(np.asarray(self.kp, dtype=float), (n,)).copy()
         self._kd = np.broadcast_to(np.asarray(self.kd, dtype=float), (n,)).copy()
         self._ki = np.broadcast_to(np.asarray(self.ki, dtype=float), (n,)).copy()
+        self._id_filters = (replace(self.filters, torque=HeldInput(self.filters.torque_filter))
+                            if self.held_torque else self.filters)
         self._vel = BackwardDifference(self.fs, self.velocity_steps)
         self._eint = np.zeros(n)
         taps = [getattr(f, "ntaps", 1) for f in (self.filters.position, self.filters.velocity,
                                                   self.filters.acceleration)]
-        self._history_len = round(self.window * self.fs) + max(taps)
+        self._history_len = round(self.window * self.fs)
+        if self._history_len < max(taps) + 3:
+            raise ValueError(f"window must exceed the longest filter window "
+                             f"({(max(taps) - 1) / self.fs:g} s) by a few samples, got "
+                             f"{self.window:g} s")
+        self._first = round(self.first * self.fs)
         self._every = round(self.period * self.fs)
         self._q: list[Array] = []
         self._tau: list[Array] = []
@@ -144,7 +177,8 @@ class IterativeIDIMController:
     def control(self, k: int, t: float, q_meas: Array, ref: tuple[Array, Array, Array]
                 ) -> Array:
         """Re-identify when due, then the computed torque of sample ``k``."""
-        if k > 0 and k % self._every == 0 and len(self._q) >= self._history_len:
+        if (k >= self._first and (k - self._first) % self._every == 0
+                and len(self._q) >= self._history_len):
             self._identify(t)
         self.history_t.append(t)
         self.history_X.append(self.X_hat.copy())
@@ -168,9 +202,10 @@ class IterativeIDIMController:
         tau = np.asarray(self._tau[-m:])
         tt = t - (np.arange(m)[::-1] + 1) / self.fs       # samples k-m .. k-1
         data = MeasuredRun(tt, q, tau)
-        sys_ = idim_system(data, self.robot, self.filters, decimation=1)
-        st = estimate_states(data, self.filters, acceleration=True)
-        keep_j = np.abs(st.qd) >= self.min_speed                 # (samples, joints)
+        sys_ = idim_system(data, self.robot, self._id_filters, decimation=1)
+        st = estimate_states(data, self._id_filters, acceleration=True)
+        keep_j = friction_rows(st.qd, self.fs, min_speed=self.min_speed,
+                               guard=self.reversal_guard)          # (samples, joints)
         keep_s = np.ones(st.t.size, dtype=bool)
         if self.exclude_updates:
             before, after = self._transient_span()
@@ -189,6 +224,8 @@ class IterativeIDIMController:
         accepted = not self.reject_non_physical or _positive_definite(self.robot, X_new)
         if accepted:
             self.X_hat = X_new
+            if self.reset_integral:
+                self._eint = np.zeros_like(self._eint)
         self.records.append(IdentificationRecord(t, float(sys_.t.min()), float(sys_.t.max()),
                                                  X_new, res.n_equations, float(res.cond),
                                                  accepted))
@@ -204,6 +241,54 @@ class IterativeIDIMController:
     def history(self) -> tuple[Array, Array]:
         """``(t, X_hat)`` used at every sample."""
         return np.asarray(self.history_t), np.asarray(self.history_X)
+
+
+def friction_rows(qd: ArrayLike, fs: float, *, min_speed: float = 0.0, guard: float = 0.0
+                  ) -> Array:
+    """Which samples of each joint to keep, away from slow motion and velocity reversals.
+
+    Parameters
+    ----------
+    qd : array_like, shape (samples, joints)
+        Estimated joint velocities (rad/s).
+    fs : float
+        Sampling rate (Hz).
+    min_speed : float
+        Samples with ``|qd| < min_speed`` are dropped.
+    guard : float
+        Seconds dropped on both sides of every sign change of ``qd`` and of every sample
+        dropped by ``min_speed``.
+
+    Returns
+    -------
+    ndarray of bool, shape (samples, joints)
+
+    Examples
+    --------
+    >>> qd = np.array([[1.0], [0.5], [-0.5], [-1.0], [-1.0], [-1.0]])
+    >>> friction_rows(qd, 1000.0, guard=0.001)[:, 0].tolist()
+    [True, False, False, False, True, True]
+    """
+    v = check.signal("qd", qd, axis=0)
+    if v.ndim == 1:
+        v = v[:, None]
+    fs = check.real("fs", fs, low=0.0, low_open=True)
+    check.real("min_speed", min_speed, low=0.0)
+    check.real("guard", guard, low=0.0)
+    bad = np.abs(v) < min_speed
+    if guard > 0:
+        flip = np.zeros_like(bad)
+        flip[1:] = np.signbit(v[1:]) != np.signbit(v[:-1])
+        bad = bad | flip
+        g = round(guard * fs)
+        if g > 0 and np.any(bad):
+            # dilate by g samples on both sides with a cumulative count
+            c = np.concatenate([np.zeros((1, bad.shape[1])), np.cumsum(bad, axis=0)])
+            n = bad.shape[0]
+            hi = np.minimum(np.arange(n) + g + 1, n)
+            lo = np.maximum(np.arange(n) - g, 0)
+            bad = (c[hi] - c[lo]) > 0
+    return np.asarray(~bad)
 
 
 def _positive_definite(robot: RobotModel, X: Array) -> bool:

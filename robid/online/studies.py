@@ -6,11 +6,12 @@ every result under ``"setup"``):
 
 * ``online-iterative`` (§3.4): 2R, true ``X`` of SPEC errata (b), 1 kHz, computed-torque
   PID with the Appendix A.4 gains (``w = 1`` / ``10`` rad/s for joints 1 / 2), two-step
-  backward-difference velocity, IDIM-OLS every 3 s on the last 4.5 s with causal Jacobi
-  (``kappa = 0.94``, ``mu = 0``, ``q = 1`` at optimal ``xi``, 0.1 / 0.5 / 0.9 s, exact
-  taps), initial estimate ``ZZ1R = 1``, ``ZZ2 = 0.5``, others 0; reference: rest-to-rest
-  quintics every 4 s through random points in ``[-3, 3]`` rad (slow enough for the 0.9 s
-  acceleration window). Full: 15 s unchanged, then 18 s with ``ZZ1R -> 8`` at 9 s.
+  backward-difference velocity, IDIM-OLS at 4.5 s and every 3 s after on the last 4.5 s
+  with causal Jacobi (``kappa = 0.94``, ``mu = 0``, optimal ``xi``, exact taps): ours
+  ``q = 3`` on 0.05 / 0.1 / 0.15 s, and the source's ``q = 1`` on 0.1 / 0.5 / 0.9 s for
+  comparison; initial estimate ``ZZ1R = 1``, ``ZZ2 = 0.5``, others 0; reference:
+  rest-to-rest quintics every 2 s through random points in ``[-2, 2]`` rad. Full: 15 s
+  unchanged, 18 s with ``ZZ1R -> 8`` at 9 s, and 8 reference seeds.
 * ``online-simplified`` (chapter 5): 2R, 1 kHz, estimator on 0.1 s, JMF (5.9)
   ``l = 10..30``, ``k = 0, 1``, 100 Hz adaptation, bounded steps 0.02 kg m^2 / 0.25 N m
   per update (ours, chosen over 4 reference seeds: larger bounds adapt faster but
@@ -46,11 +47,14 @@ from .simplified import AdaptiveController, SimplifiedModelEstimator, true_simpl
 FS = 1000.0
 SETUP_ITERATIVE = (
     "2R, X of SPEC errata (b), 1 kHz digital loop, computed-torque PID with A.4 gains "
-    "(w = 1 / 10 rad/s), two-step backward-difference velocity; IDIM-OLS every 3 s on the "
-    "last 4.5 s, causal Jacobi kappa=0.94 mu=0 q=1 optimal xi, T = 0.1/0.5/0.9 s, exact "
-    "taps, delays 0.0348/0.182/0.339 s; X0: ZZ1R=1, ZZ2=0.5, others 0; rows that see a "
-    "previous update dropped, non-positive-definite estimates rejected; reference: quintics "
-    "every 4 s through random points in [-3, 3] rad; full: ZZ1R -> 8 at 9 s")
+    "(w = 1 / 10 rad/s), two-step backward-difference velocity, integral reset at each "
+    "accepted update; IDIM-OLS at 4.5 s and then every 3 s on the last 4.5 s of "
+    "measurements; causal Jacobi kappa=0.94 mu=0 at optimal xi, exact taps: ours q=3 "
+    "T = 0.05/0.1/0.15 s, source q=1 T = 0.1/0.5/0.9 s (delays 0.0348/0.182/0.339 s); "
+    "torque time line corrected for the held command; rows within the longest filter "
+    "window of a velocity reversal or of a previous update dropped; non-positive-definite "
+    "estimates rejected; X0: ZZ1R=1, ZZ2=0.5, others 0; reference: quintics every 2 s "
+    "through random points in [-2, 2] rad (seed 1); full: ZZ1R -> 8 at 9 s")
 SETUP_SIMPLIFIED = (
     "2R, 1 kHz digital loop, estimator on 0.1 s with the JMF (5.9) l=10..30 k=0,1, "
     "100 Hz adaptation, step bounds 0.02 kg m^2 / 0.25 N m, M0=[[1.5,0.5],[0.5,0.5]], "
@@ -70,20 +74,50 @@ def _percent(est: np.ndarray, X: np.ndarray) -> list[float]:
 # --------------------------------------------------------------------------------------
 # §3.4 iterative IDIM
 
+#: The source's filters (§3.4.2): causal Jacobi kappa = 0.94, mu = 0, q = 1, 0.1/0.5/0.9 s.
+SOURCE_ILIC_FILTERS: dict[str, Any] = {"q": 1, "windows": (0.1, 0.5, 0.9)}
+#: Ours: the same family with q = 3 on 0.05/0.1/0.15 s, accurate enough for the 5 % target.
+ACCURATE_ILIC_FILTERS: dict[str, Any] = {"q": 3, "windows": (0.05, 0.1, 0.15)}
+ILIC_SEEDS = (1, 2, 3, 4, 5, 6, 7, 8)
 
-def iterative_run(duration: float, jump: bool) -> tuple[ClosedLoopRun, Any]:
-    """One IDIM-ILIC run (``jump``: ``ZZ1R`` becomes 8 at t = 9 s)."""
-    from .iterative import IterativeIDIMController, causal_jacobi_filters
+
+def _ilic_filters(filters: str) -> Any:
+    from .iterative import causal_jacobi_filters
+
+    spec = {"source": SOURCE_ILIC_FILTERS, "accurate": ACCURATE_ILIC_FILTERS}[filters]
+    return causal_jacobi_filters(FS, **spec)
+
+
+def _guard(filters: str) -> float:
+    return float(max(ACCURATE_ILIC_FILTERS["windows"])) if filters == "accurate" else 0.0
+
+
+def ilic_trajectory(duration: float, seed: int = 1) -> QuinticViaPoints:
+    """Rest-to-rest quintics every 2 s through random points in ``[-2, 2]`` rad."""
+    n_moves = int(duration // 2) + 1
+    return QuinticViaPoints.random(n_moves + 1, 2, duration=2.0 * n_moves, low=-2.0,
+                                   high=2.0, seed=seed)
+
+
+def iterative_run(duration: float, jump: bool, *, filters: str = "accurate", seed: int = 1
+                  ) -> tuple[ClosedLoopRun, Any]:
+    """One IDIM-ILIC run (``jump``: ``ZZ1R`` becomes 8 at t = 9 s).
+
+    ``filters="accurate"``: ``q = 3`` on 0.05 / 0.1 / 0.15 s with a reversal guard of the
+    longest window (0.15 s); ``"source"``: the source's 0.1 / 0.5 / 0.9 s, ``q = 1``, no
+    guard (a 0.9 s guard leaves too few rows: the errors grow). Both: torque time line
+    corrected for the held command, integral term reset at each accepted update.
+    """
+    from .iterative import IterativeIDIMController
 
     robot = TwoR()
     X = robot.reference_parameters
-    n_moves = int(duration // 4) + 1
-    traj = QuinticViaPoints.random(n_moves + 1, 2, duration=4.0 * n_moves, low=-3.0,
-                                   high=3.0, seed=1)
     kp, kd, ki = pid_gains([1.0, 10.0])
     X0 = np.zeros(8)
     X0[0], X0[1] = 1.0, 0.5
-    ctrl = IterativeIDIMController(robot, X0, kp, kd, ki, causal_jacobi_filters(FS))
+    fset = _ilic_filters(filters)
+    ctrl = IterativeIDIMController(robot, X0, kp, kd, ki, fset, reversal_guard=_guard(filters),
+                                   reset_integral=True)
 
     def plant(t: float) -> np.ndarray:
         Y = X.copy()
@@ -91,7 +125,39 @@ def iterative_run(duration: float, jump: bool) -> tuple[ClosedLoopRun, Any]:
             Y[0] = 8.0
         return Y
 
-    return run_closed_loop(robot, plant, ctrl, traj, FS, duration), ctrl
+    return run_closed_loop(robot, plant, ctrl, ilic_trajectory(duration, seed), FS,
+                           duration), ctrl
+
+
+def filter_bias(filters: str, duration: float = 15.0, seed: int = 1) -> list[float]:
+    """Largest |error| in % per parameter of window IDIMs on the *reference* (no loop).
+
+    The torque is the exact inverse dynamics of the reference, so the only error left is
+    the filters': this is the floor any closed loop with these filters starts from.
+    Windows of 4.5 s every 1.5 s; rows near velocity reversals dropped as in the loop.
+    """
+    from ..models.idim import idim_system
+    from ..models.processing import estimate_states
+    from .iterative import friction_rows
+    from .loop import MeasuredRun
+
+    robot = TwoR()
+    X = robot.reference_parameters
+    fset = _ilic_filters(filters)
+    traj = ilic_trajectory(duration, seed)
+    t = np.arange(round(duration * FS)) / FS
+    q, qd, qdd = traj.evaluate(t)
+    tau = robot.torque(X, q, qd, qdd)
+    worst = np.zeros(X.size)
+    n_win = round(4.5 * FS)
+    for a in range(0, t.size - n_win + 1, round(1.5 * FS)):
+        data = MeasuredRun(t[a:a + n_win], q[a:a + n_win], tau[a:a + n_win])
+        sys_ = idim_system(data, robot, fset, decimation=1)
+        qd_hat = estimate_states(data, fset, acceleration=True).qd
+        keep = friction_rows(qd_hat, FS, guard=_guard(filters)).T.reshape(-1)
+        est = np.linalg.lstsq(sys_.W[keep], sys_.Y[keep], rcond=None)[0]
+        worst = np.maximum(worst, np.abs(100.0 * (est - X) / X))
+    return [float(v) for v in worst]
 
 
 def _iterative_summary(run: ClosedLoopRun, ctrl: Any) -> dict[str, Any]:
@@ -111,20 +177,35 @@ def _iterative(quick: bool) -> dict[str, Any]:
     out: dict[str, Any] = {"setup": SETUP_ITERATIVE, "parameters": list(PARAMS)}
     run, ctrl = iterative_run(9.0 if quick else 15.0, jump=False)
     out["stationary"] = _iterative_summary(run, ctrl)
+    run, ctrl = iterative_run(9.0 if quick else 15.0, jump=False, filters="source")
+    out["source_filters"] = _iterative_summary(run, ctrl)
+    out["filter_bias"] = {f: filter_bias(f, 9.0 if quick else 15.0)
+                          for f in ("source", "accurate")}
     if not quick:
         run, ctrl = iterative_run(18.0, jump=True)
         out["jump"] = _iterative_summary(run, ctrl)
+        sweep = []
+        for seed in ILIC_SEEDS:
+            run, ctrl = iterative_run(15.0, jump=False, seed=seed)
+            after = [max(abs(e) for e in r["error_percent"])
+                     for r in _iterative_summary(run, ctrl)["identifications"] if r["t"] > 6]
+            sweep.append({"seed": seed, "max_error_after_6s": run.max_tracking_error(6.0),
+                          "max_parameter_error_after_6s": max(after)})
+        out["seeds"] = sweep
     return out
 
 
 def _render_iterative(res: dict[str, Any]) -> str:
     lines = ["online-iterative: IDIM-ILIC on the 2R (§3.4)" + (" (quick)" if res["quick"]
                                                                else "")]
-    for case in ("stationary", "jump"):
+    titles = {"stationary": "ours (q = 3, 0.05/0.1/0.15 s)",
+              "source_filters": "source filters (q = 1, 0.1/0.5/0.9 s)",
+              "jump": "ours, ZZ1R -> 8 at 9 s"}
+    for case in ("stationary", "source_filters", "jump"):
         if case not in res:
             continue
         c = res[case]
-        lines.append(f"\n{case}: max |e| after 6 s = {c['max_error_after_6s']:.4f} rad")
+        lines.append(f"\n{titles[case]}: max |e| after 6 s = {c['max_error_after_6s']:.4f} rad")
         lines.append("  t    window          " + " ".join(f"{p:>8s}" for p in PARAMS))
         for r in c["identifications"]:
             lines.append(f"  {r['t']:4.1f} [{r['window'][0]:5.2f},{r['window'][1]:5.2f}] "
@@ -132,6 +213,15 @@ def _render_iterative(res: dict[str, Any]) -> str:
                          + ("" if r["accepted"] else "  (rejected)"))
         lines.append("  max |e| per second: " + " ".join(f"{v:.3f}"
                                                          for v in c["max_error_per_second"]))
+    lines.append("\nfilter bias floor (reference trajectory, exact torque), max |error| %:")
+    for f, v in res["filter_bias"].items():
+        lines.append(f"  {f:8s}           " + " ".join(f"{e:8.2f}" for e in v))
+    if "seeds" in res:
+        lines.append("\nother trajectories (seed: max |e| after 6 s, worst parameter error "
+                     "after 6 s):")
+        lines.append("  " + "; ".join(f"{s['seed']}: {s['max_error_after_6s']:.4f} rad, "
+                                      f"{s['max_parameter_error_after_6s']:.1f} %"
+                                      for s in res["seeds"]))
     return "\n".join(lines)
 
 
