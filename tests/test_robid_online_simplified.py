@@ -106,6 +106,48 @@ def test_bad_input() -> None:
         est.solve(np.zeros((100, 2)), np.zeros((101, 2)))
 
 
+def test_held_torque_weights_integrate_a_staircase_exactly() -> None:
+    """``int g u`` of a zero-order-hold signal, cell by cell, against scipy's quad."""
+    from scipy.integrate import quad
+
+    from modfunc import Bank
+    from robid.online.simplified import _cell_integrals, jmf_family
+
+    fs = 200.0
+    bank = Bank(jmf_family(0.1, (10, 30), (0, 1)))   # type: ignore[arg-type]
+    W = _cell_integrals(bank, fs, 21)
+    u = np.random.default_rng(2).normal(size=21)
+    for r, g in enumerate(bank.functions):
+        cells = [quad(lambda t, g=g: float(g(t)), k / fs, (k + 1) / fs, epsabs=0,
+                      epsrel=1e-12)[0] for k in range(20)]
+        want = float(np.dot(cells, u[:20]))         # the last sample's hold lies outside
+        assert W[r] @ u == pytest.approx(want, rel=1e-10, abs=1e-14 * np.sum(np.abs(cells)))
+    assert np.all(W[:, -1] == 0.0)
+
+
+def test_held_torque_estimator_is_exact_on_held_data() -> None:
+    """tau held over each period: exact M with held_torque, biased without it."""
+    T, n = 0.1, 101
+    fine = 50                                           # sub-samples per period
+    s_f = (np.arange((n - 1) * fine + 1) - (n - 1) * fine) / (FS * fine)
+    w = np.array([40.0, 63.0])
+    qdd_f = np.column_stack([-w[0] ** 2 * np.sin(w[0] * s_f + 0.3),
+                             -0.5 * w[1] ** 2 * np.cos(w[1] * s_f)])
+    # choose the held torque, then integrate the motion it produces under M, N
+    tau = (qdd_f[::fine] @ M_TRUE.T + N0_TRUE)          # (n, 2), held on [t_k, t_k+Ts)
+    Minv = np.linalg.inv(M_TRUE)
+    acc = np.repeat((tau[:-1] - N0_TRUE) @ Minv.T, fine, axis=0)
+    h = 1.0 / (FS * fine)
+    v = np.vstack([np.zeros((1, 2)), np.cumsum(acc, axis=0) * h])
+    p = np.vstack([np.zeros((1, 2)), np.cumsum(v[:-1] + 0.5 * acc * h, axis=0) * h])
+    q = p[::fine]
+    e_held, _ = SimplifiedModelEstimator(2, FS, T, held_torque=True).solve(q, tau)
+    e_point, _ = SimplifiedModelEstimator(2, FS, T).solve(q, tau)
+    err_held = np.max(np.abs(e_held.M - M_TRUE) / np.abs(M_TRUE))
+    err_point = np.max(np.abs(e_point.M - M_TRUE) / np.abs(M_TRUE))
+    assert err_held < 1e-3 < err_point, (err_held, err_point)
+
+
 def test_adaptive_control_noise_free_and_inertia_jumps() -> None:
     run, ctrl = simplified_run(6.0, jumps=False)
     s = simplified_summary(run, ctrl)
@@ -150,6 +192,13 @@ def test_full_simplified_study() -> None:
     assert r["nominal"]["max_error_after_1s"] < 0.02
     assert r["noise_30dB_high_gains"]["max_error_after_1s"] < 0.04
     assert r["slower_reference_window_0.1s"]["max_error_after_1s"] < 0.02
+    # §5.4.2: the fast reference is lost with the nominal N bound (source: "hard"), kept
+    # within 1.5 % of its 10 rad amplitude once the bound grows like N ~ qd^2
+    assert r["faster_reference_window_0.05s"]["max_error_after_1s"] > 0.3
+    fast = r["faster_reference_window_0.05s_N_step_x100"]["seeds"]
+    assert len(fast) == 4 and all(x["max_error_after_1s"] < 0.15 for x in fast)
+    slow = r["slower_reference_window_0.2s"]["seeds"]
+    assert all(x["M11_median_relative_error_after_1s"] < 0.02 for x in slow)
 
 
 @pytest.mark.parametrize("n", [1, 3])

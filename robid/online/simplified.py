@@ -59,6 +59,19 @@ def _step_bound(name: str, value: float) -> float:
     return check.real(name, value, low=0.0, low_open=True)
 
 
+def _cell_integrals(bank: object, fs: float, n_window: int) -> Array:
+    """``int_{t_k}^{t_k + Ts} g`` for every function and sample of the window (last: 0)."""
+    x, w = np.polynomial.legendre.leggauss(8)
+    Ts = 1.0 / fs
+    T = (n_window - 1) * Ts
+    left = np.arange(n_window - 1) * Ts
+    nodes = np.clip(left[:, None] + 0.5 * Ts * (x + 1.0), 0.0, T)    # (cells, 8)
+    out = np.zeros((len(bank.functions), n_window))                 # type: ignore[attr-defined]
+    for r, g in enumerate(bank.functions):                          # type: ignore[attr-defined]
+        out[r, :-1] = 0.5 * Ts * (np.real(g(nodes)) @ w)
+    return out
+
+
 @dataclass(frozen=True)
 class SimplifiedEstimate:
     """One estimate of the simplified model: ``M`` (n x n), ``N0``, ``N1`` (n,)."""
@@ -97,6 +110,11 @@ class SimplifiedModelEstimator:
         positions use a multiple of :meth:`excitation_floor`.
     rule : {"trapezoidal", "simpson"}
         Quadrature of the window integrals.
+    held_torque : bool
+        The torque samples are commands held over ``[t_k, t_k + Ts)`` (a digital loop):
+        ``int g tau`` is then computed exactly as ``sum_k tau_k int_{t_k}^{t_k+Ts} g``
+        (Gauss–Legendre per cell) instead of by ``rule``, which would treat the samples
+        as point values and misplace the torque by half a period.
 
     Notes
     -----
@@ -137,6 +155,7 @@ class SimplifiedModelEstimator:
     rcond: float = 1e-6
     min_excitation: float = 0.0
     rule: str = "trapezoidal"
+    held_torque: bool = False
     _pairs: list[tuple[int, int]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -161,14 +180,15 @@ class SimplifiedModelEstimator:
         G2 = np.asarray(bank.weights(self.fs, 2, rule))
         scale = 1.0 / np.sum(np.abs(G0), axis=1, keepdims=True)
         G0, G2 = G0 * scale, G2 * scale
+        Gt = _cell_integrals(bank, self.fs, G0.shape[1]) * scale if self.held_torque else G0
         n_win = G0.shape[1]
         s = (np.arange(n_win) - (n_win - 1)) / self.fs          # local time, 0 = newest
         C = np.column_stack([G0.sum(axis=1), G0 @ s])           # (m, 2) fixed columns
         Cp = np.linalg.pinv(C)                                   # (2, m)
         P = np.eye(C.shape[0]) - C @ Cp
-        self._G0, self._G2 = G0, G2
-        self._PG0, self._PG2 = P @ G0, P @ G2
-        self._CG0, self._CG2 = Cp @ G0, Cp @ G2
+        self._G0, self._G2, self._Gt = G0, G2, Gt
+        self._PGt, self._PG2 = P @ Gt, P @ G2
+        self._CGt, self._CG2 = Cp @ Gt, Cp @ G2
         self.n_window = n_win
         self.n_functions = G0.shape[0]
         n = self.n_joints
@@ -197,7 +217,7 @@ class SimplifiedModelEstimator:
         """
         qw, tw = self._windows(q_window, tau_window)
         Aq = self._G2 @ qw                     # (m, n): int g'' q_k
-        B = self._G0 @ tw                      # (m, n): int g tau_j
+        B = self._Gt @ tw                      # (m, n): int g tau_j
         m, n = self.n_functions, self.n_joints
         c0, c1 = self._G0.sum(axis=1), self._G0 @ ((np.arange(self.n_window)
                                                    - (self.n_window - 1)) / self.fs)
@@ -226,7 +246,7 @@ class SimplifiedModelEstimator:
         """Unbounded least-squares estimate of one window and whether ``M`` was identifiable."""
         qw, tw = self._windows(q_window, tau_window)
         At = self._PG2 @ qw                    # projected int g'' q
-        Bt = self._PG0 @ tw                    # projected int g tau
+        Bt = self._PGt @ tw                    # projected int g tau
         m, n = self.n_functions, self.n_joints
         Phi = np.zeros((m * n, len(self._pairs)))
         for p, (i, j) in enumerate(self._pairs):
@@ -240,7 +260,7 @@ class SimplifiedModelEstimator:
         for p, (i, j) in enumerate(self._pairs):
             M[i, j] = M[j, i] = theta[p]
         # (N0, N1) of joint j: pinv(C) (B_j - Aq M_j^T)
-        NN = self._CG0 @ tw - (self._CG2 @ qw) @ M.T     # (2, n)
+        NN = self._CGt @ tw - (self._CG2 @ qw) @ M.T     # (2, n)
         return SimplifiedEstimate(M, NN[0].copy(), NN[1].copy()), ok
 
     def step(self, previous: SimplifiedEstimate, q_window: ArrayLike, tau_window: ArrayLike
@@ -256,7 +276,7 @@ class SimplifiedModelEstimator:
             M = previous.M + np.clip(est.M - previous.M, -self.max_step_M, self.max_step_M)
         else:
             M = previous.M.copy()
-        NN = self._CG0 @ tw - (self._CG2 @ qw) @ M.T
+        NN = self._CGt @ tw - (self._CG2 @ qw) @ M.T
         dN = self.max_step_N
         N0 = previous.N0 + np.clip(NN[0] - previous.N0, -dN, dN)
         N1 = previous.N1 + np.clip(NN[1] - previous.N1, -dN / self.T, dN / self.T)

@@ -13,15 +13,17 @@ every result under ``"setup"``):
   rest-to-rest quintics every 2 s through random points in ``[-2, 2]`` rad. Full: 15 s
   unchanged, 18 s with ``ZZ1R -> 8`` at 9 s, and 8 reference seeds.
 * ``online-simplified`` (chapter 5): 2R, 1 kHz, estimator on 0.1 s, JMF (5.9)
-  ``l = 10..30``, ``k = 0, 1``, 100 Hz adaptation, bounded steps 0.02 kg m^2 / 0.25 N m
-  per update (ours, chosen over 4 reference seeds: larger bounds adapt faster but
-  sometimes lose tracking),
+  ``l = 10..30``, ``k = 0, 1``, torque integrals exact for the held command
+  (``held_torque``), 100 Hz adaptation, bounded steps 0.02 kg m^2 / 0.25 N m per update
+  (ours, chosen over 4 reference seeds: larger bounds adapt faster but sometimes lose
+  tracking),
   initial ``M = [[1.5, 0.5], [0.5, 0.5]]``, ``N = 0``, one-step backward difference;
   reference: quintics every 1 s through random points in ``[-1, 1]`` rad; ``ZZ1R`` 3.5 ->
   5 at 2 s -> 4 at 5 s; the 30 dB case with ``w = 20`` rad/s gains and the estimator's
   excitation gate; slower (amplitude / 10: velocity and acceleration / 10; window 0.1 s
   and the source's doubled 0.2 s) and faster (amplitude x 10; window 0.05 s and 0.1 s)
-  references.
+  references, each over 4 reference seeds; the fast one also with a 100 times larger
+  ``N`` step bound (``N`` grows like ``qd^2``).
 * ``payload-4r`` (§2.3.3): the 4R of :func:`robid.robots.serial.four_r` carrying the
   payload ``Delta X`` of the source, computed-torque PID knowing only the robot, 10 s at
   1 kHz, 30 dB on ``q`` and ``tau`` over noise seeds; MF + power (1 s intervals every
@@ -57,6 +59,7 @@ SETUP_ITERATIVE = (
     "through random points in [-2, 2] rad (seed 1); full: ZZ1R -> 8 at 9 s")
 SETUP_SIMPLIFIED = (
     "2R, 1 kHz digital loop, estimator on 0.1 s with the JMF (5.9) l=10..30 k=0,1, "
+    "torque integrals exact for the held command, "
     "100 Hz adaptation, step bounds 0.02 kg m^2 / 0.25 N m, M0=[[1.5,0.5],[0.5,0.5]], "
     "one-step backward-difference velocity, gains w = 1 / 10 rad/s (noisy case: w = 20, "
     "30 dB amplitude SNR on q and tau, excitation gate 3 x noise floor); reference: quintics "
@@ -64,6 +67,8 @@ SETUP_SIMPLIFIED = (
 #: Bounds of the simplified-model update step per 10 ms update (ours; the source gives none).
 MAX_STEP_M = 0.02
 MAX_STEP_N = 0.25
+#: Reference seeds of the slower / faster reference sweep (§5.4.2).
+SPEED_SEEDS = (1, 2, 3, 4)
 PARAMS = ("ZZ1R", "ZZ2", "LMX2", "LMY2", "Fv1", "Fs1", "Fv2", "Fs2")
 
 
@@ -232,7 +237,8 @@ def _render_iterative(res: dict[str, Any]) -> str:
 def simplified_run(duration: float, *, jumps: bool = True, amplitude: float = 1.0,
                    window: float = 0.1, w: tuple[float, float] = (1.0, 10.0),
                    snr_db: float | None = None, seed: int = 3, trajectory_seed: int = 1,
-                   max_step_M: float = MAX_STEP_M, max_step_N: float = MAX_STEP_N
+                   max_step_M: float = MAX_STEP_M, max_step_N: float = MAX_STEP_N,
+                   held_torque: bool = True
                    ) -> tuple[ClosedLoopRun, AdaptiveController]:
     """One run of the adaptive controller with the real-time simplified-model estimator."""
     robot = TwoR()
@@ -250,7 +256,7 @@ def simplified_run(duration: float, *, jumps: bool = True, amplitude: float = 1.
 
     def controller(min_exc: float = 0.0) -> AdaptiveController:
         est = SimplifiedModelEstimator(2, FS, window, max_step_M=max_step_M, max_step_N=max_step_N,
-                                       min_excitation=min_exc)
+                                       min_excitation=min_exc, held_torque=held_torque)
         return AdaptiveController(est, kp, kd, ki, M0=[[1.5, 0.5], [0.5, 0.5]],
                                   update_every=10)
 
@@ -298,12 +304,26 @@ def _simplified(quick: bool) -> dict[str, Any]:
     run, ctrl = simplified_run(dur, jumps=False, w=(20.0, 20.0), snr_db=30.0)
     out["noise_30dB_high_gains"] = simplified_summary(run, ctrl)
     if not quick:
-        for amp, win, key in ((0.1, 0.1, "slower_reference_window_0.1s"),
-                              (0.1, 0.2, "slower_reference_window_0.2s"),
-                              (10.0, 0.05, "faster_reference_window_0.05s"),
-                              (10.0, 0.1, "faster_reference_window_0.1s")):
-            run, ctrl = simplified_run(dur, jumps=False, amplitude=amp, window=win)
+        # N ~ qd^2 grows 100 times with 10 times the speed: so may its update bound
+        for amp, win, key, dN in (
+                (0.1, 0.1, "slower_reference_window_0.1s", MAX_STEP_N),
+                (0.1, 0.2, "slower_reference_window_0.2s", MAX_STEP_N),
+                (10.0, 0.05, "faster_reference_window_0.05s", MAX_STEP_N),
+                (10.0, 0.1, "faster_reference_window_0.1s", MAX_STEP_N),
+                (10.0, 0.05, "faster_reference_window_0.05s_N_step_x100", 100 * MAX_STEP_N)):
+            run, ctrl = simplified_run(dur, jumps=False, amplitude=amp, window=win,
+                                       max_step_N=dN)
             out[key] = simplified_summary(run, ctrl)
+            sweep = []
+            for ts in SPEED_SEEDS:
+                run, ctrl = simplified_run(dur, jumps=False, amplitude=amp, window=win,
+                                           trajectory_seed=ts, max_step_N=dN)
+                sm = simplified_summary(run, ctrl)
+                sweep.append({"trajectory_seed": ts,
+                              "max_error_after_1s": sm["max_error_after_1s"],
+                              "M11_median_relative_error_after_1s":
+                                  sm["M11_median_relative_error_after_1s"]})
+            out[key]["seeds"] = sweep
     return out
 
 
@@ -317,6 +337,11 @@ def _render_simplified(res: dict[str, Any]) -> str:
             lines.append(f"  {k:30s} max|e| after 1 s {v['max_error_after_1s']:.4f} rad; "
                          f"M11 median rel. error {med:.1f} %"
                          + (f"; M11 within 5 % after {rt}" if rt else ""))
+            if "seeds" in v:
+                lines.append("    seeds " + ", ".join(
+                    f"{x['trajectory_seed']}: {x['max_error_after_1s']:.4f} rad / "
+                    f"{100 * x['M11_median_relative_error_after_1s']:.1f} %"
+                    for x in v["seeds"]))
     return "\n".join(lines)
 
 
