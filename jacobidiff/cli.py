@@ -603,13 +603,19 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------------------
 # apply
 # --------------------------------------------------------------------------------------
+#: The input name that reads CSV text from standard input.
+STDIN = "-"
+
+
 def _read_csv(path: str) -> tuple[list[str] | None, NDArray[np.float64]]:
     import numpy as np
 
     try:
-        text = Path(path).read_text()
+        text = sys.stdin.read() if path == STDIN else Path(path).read_text()
     except (OSError, UnicodeDecodeError) as exc:
         raise CLIError(f"cannot read {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    if path == STDIN:
+        path = "<stdin>"
     rows = [r for r in csv.reader(io.StringIO(text)) if r and any(c.strip() for c in r)]
     rows = [r for r in rows if not r[0].lstrip().startswith("#")]
     if not rows:
@@ -719,12 +725,15 @@ def _cmd_apply(args: argparse.Namespace) -> int:
 
     path = args.input
     suffix = Path(path).suffix.lower()
-    if suffix == ".csv":
+    if path == STDIN:
+        header, values = _read_csv(path)
+        path = "<stdin>"
+    elif suffix == ".csv":
         header, values = _read_csv(path)
     elif suffix == ".npy":
         header, values = None, _read_npy(path)
     else:
-        raise CLIError(f"input {path} must end in .csv or .npy")
+        raise CLIError(f"input {path} must end in .csv or .npy (or be - for CSV on stdin)")
     width = values.shape[1]
     if args.fs is not None and args.time is not None:
         raise CLIError("give either --fs or --time, not both")
@@ -833,8 +842,10 @@ _APPLY_EPILOG = """examples:
   jacobidiff apply signal.csv --order 1 --cutoff 8 --kind central --edges trim
   jacobidiff apply signal.csv --column x --filter "central:kappa=2,q=2,T=0.2" --out dx.csv
   jacobidiff apply samples.npy --fs 1000 --order 2 --cutoff 20 --out d2x.npy
+  python make_signal.py | jacobidiff apply - --order 1 --cutoff 8 > dx.csv
 
-input: CSV (optional header) or NPY (1-D, or 2-D samples x columns); the time column
+input: CSV (optional header) or NPY (1-D, or 2-D samples x columns), or - for CSV on
+standard input; the time column
 (--time, default the first) gives fs unless --fs is given. Output columns: t (the instant
 each estimate refers to, t_i - delay) then one derivative estimate per signal column.
 """
@@ -912,7 +923,7 @@ def build_parser() -> argparse.ArgumentParser:
         description=_wrap("Estimate the derivative of each signal column; the output has the "
                     "instants the estimates refer to and the estimates."),
         epilog=_APPLY_EPILOG, formatter_class=raw)
-    apply.add_argument("input", help="input .csv or .npy file")
+    apply.add_argument("input", help="input .csv or .npy file, or - for CSV on stdin")
     apply.add_argument("--fs", type=float, default=None,
                        help="sampling rate in Hz (instead of a time column)")
     apply.add_argument("--time", default=None, metavar="COL",

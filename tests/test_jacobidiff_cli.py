@@ -262,6 +262,21 @@ def test_apply_subprocess_csv_to_stdout(signal_csv: Path) -> None:
                                atol=2e-2)
 
 
+def test_apply_reads_csv_from_stdin(signal_csv: Path) -> None:
+    """``-`` pipes CSV in; the result equals the same file given by name."""
+    args = ["apply", "--filter", "central:kappa=2,mu=2,q=2,T=0.2", "--edges", "trim"]
+    env = dict(os.environ, PYTHONPATH=str(REPO), MPLBACKEND="Agg")
+    piped = subprocess.run([sys.executable, "-m", "jacobidiff", args[0], "-", *args[1:]],
+                           input=signal_csv.read_text(), capture_output=True, text=True,
+                           cwd=REPO, env=env, timeout=120)
+    assert piped.returncode == 0, piped.stderr
+    assert piped.stdout == _run(args[0], str(signal_csv), *args[1:]).stdout
+    empty = subprocess.run([sys.executable, "-m", "jacobidiff", "apply", "-", "--cutoff", "8"],
+                           input="", capture_output=True, text=True, cwd=REPO, env=env,
+                           timeout=120)
+    _fails_cleanly(empty, "<stdin> holds no data rows")
+
+
 def test_apply_causal_time_stamps_and_edges(capsys: pytest.CaptureFixture[str],
                                             signal_csv: Path, tmp_path: Path) -> None:
     out = tmp_path / "d.csv"
