@@ -112,37 +112,12 @@ def _read_columns(path: Path) -> dict[str, NDArray[np.float64]]:
                        f"{', '.join(FILE_TYPES)}")
     raw: dict[str, Any]
     if suffix == ".csv":
-        import csv
+        from .datasets.tables import read_csv_columns
 
-        with open(path, newline="") as fh:
-            reader = csv.reader(fh)
-            try:
-                header = [h.strip() for h in next(reader)]
-            except StopIteration:
-                raise CLIError(f"{path}: empty CSV file (expected a header row of column "
-                               f"names)") from None
-            except (csv.Error, UnicodeDecodeError) as exc:
-                raise CLIError(f"{path}: not a readable CSV file ({exc})") from None
-            if len(set(header)) != len(header) or not all(header):
-                raise CLIError(f"{path}: the header row must hold distinct non-empty column "
-                               f"names, got {','.join(header)[:80]!r}")
-            rows: list[list[float]] = []
-            try:
-                for lineno, row in enumerate(reader, start=2):
-                    if not row:
-                        continue
-                    if len(row) != len(header):
-                        raise CLIError(f"{path}: line {lineno} has {len(row)} fields, the "
-                                       f"header has {len(header)}")
-                    try:
-                        rows.append([float(v) for v in row])
-                    except ValueError:
-                        raise CLIError(f"{path}: line {lineno} holds a non-numeric field: "
-                                       f"{','.join(row)[:60]!r}") from None
-            except (csv.Error, UnicodeDecodeError) as exc:
-                raise CLIError(f"{path}: not a readable CSV file ({exc})") from None
-        table = np.array(rows, dtype=float).reshape(len(rows), len(header))
-        raw = {name: table[:, j] for j, name in enumerate(header)}
+        try:
+            raw = dict(read_csv_columns(path))
+        except ValueError as exc:
+            raise CLIError(str(exc)) from None
     elif suffix == ".npz":
         try:
             with np.load(path, allow_pickle=False) as npz:

@@ -184,7 +184,7 @@ def test_csv_errors(tmp_path: Path) -> None:
     _one_line_error(_write_csv(tmp_path / "a.csv", header, [*good[:10], "0.01,x,0,1,35,160,243"]),
                     "line 12 holds a non-numeric field")
     _one_line_error(_write_csv(tmp_path / "b.csv", header, [*good[:10], "0.01,0,1"]),
-                    "line 12 has 3 fields, header has 7")
+                    "line 12 has 3 fields, the header has 7")
     _one_line_error(_write_csv(tmp_path / "c.csv", "t,qm,qg,gtau,kp,kv",
                                [f"{k},0,0,1,1,1" for k in range(5)]),
                     "missing variable.*vir")

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .measurement import Measurement, UniformlySampled, uniform_period
+from .tables import read_csv_columns
 
 #: Signals every EMPS file holds, one value per sample.
 SIGNALS: tuple[str, ...] = ("t", "qm", "qg", "vir")
@@ -201,30 +202,6 @@ def _from_mapping(data: dict[str, object], where: str, *, constant_scalars: bool
                    pulses=checked.get("pulses_N"), source=where, **scalars)
 
 
-def _read_csv(path: Path) -> dict[str, object]:
-    with open(path, newline="") as fh:
-        reader = csv.reader(fh)
-        try:
-            header = [h.strip() for h in next(reader)]
-        except StopIteration:
-            raise ValueError(f"{path}: empty CSV file (expected a header row "
-                             f"{','.join(SIGNALS + SCALARS)})") from None
-        rows = []
-        for lineno, row in enumerate(reader, start=2):
-            if not row:
-                continue
-            if len(row) != len(header):
-                raise ValueError(f"{path}: line {lineno} has {len(row)} fields, "
-                                 f"header has {len(header)}")
-            try:
-                rows.append([float(v) for v in row])
-            except ValueError:
-                raise ValueError(f"{path}: line {lineno} holds a non-numeric field: "
-                                 f"{','.join(row)[:60]!r}") from None
-    table = np.array(rows, dtype=float).reshape(len(rows), len(header))
-    return {name: table[:, j] for j, name in enumerate(header)}
-
-
 def load_emps(path: str | os.PathLike[str]) -> EMPSRun:
     """Read an EMPS run from a MATLAB ``.mat`` file, or a CSV / NPZ file of the same variables.
 
@@ -276,7 +253,8 @@ def load_emps(path: str | os.PathLike[str]) -> EMPSRun:
             raise ValueError(f"{p}: not a readable NPZ file ({type(exc).__name__})") from None
         return _from_mapping(data, str(p), constant_scalars=False)
     if suffix == ".csv":
-        return _from_mapping(_read_csv(p), str(p), constant_scalars=True)
+        columns = read_csv_columns(p, expected=",".join(SIGNALS + SCALARS))
+        return _from_mapping(dict(columns), str(p), constant_scalars=True)
     raise ValueError(f"{p}: unknown file type {suffix!r}; expected .mat, .npz or .csv")
 
 
