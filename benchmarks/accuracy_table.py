@@ -25,7 +25,13 @@ Protocol
   fixed cutoff (the window grows to keep the cutoff), so less of the 15 Hz component is
   lost while the noise gain stays comparable.
 * Boundary estimates of the Jacobi filters (``edges="shrink"``) are the uniformly
-  weighted polynomial fits of the same window and degree (see docs/concepts.md, *Edges*).
+  weighted polynomial fits of the same window and degree (see docs/concepts.md, *Edges*),
+  except in the ‡ rows: the † filter with the boundary samples estimated by a shorter
+  central Jacobi design at the same cutoff (``FIRFilter.with_edges``), from its complete
+  windows where they exist and its own boundary fit in its own edge zone. The shorter
+  design (``kappa = mu = 1, q = 4`` for the first derivative, ``kappa = mu = 4, q = 2``
+  for the second) was picked by a grid search of the *whole-signal* RMSE on the tuning
+  seeds 0-2 (noise 1, 1 s): ``kappa = mu`` in {0, 0.5, 1, 2, 4} x ``q`` in {0, ..., 4}.
 """
 
 from __future__ import annotations
@@ -56,6 +62,8 @@ DOCS = Path(__file__).resolve().parents[1] / "docs" / "analysis.md"
 Estimator = Callable[[np.ndarray], np.ndarray]
 #: † (kappa = mu, q) per derivative order, from the grid search described in the docstring
 TUNED = {1: (2.0, 20), 2: (1.0, 20)}
+#: ‡ (kappa = mu, q) of the shorter design that estimates the † filter's boundary samples
+TUNED_EDGES = {1: (1.0, 4), 2: (4.0, 2)}
 
 
 def truth(t: np.ndarray, order: int) -> np.ndarray:
@@ -103,6 +111,15 @@ def ours(order: int, target: float) -> list[Method]:
         d = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact", **kw)
         out.append(Method(label, f"T={d.T:g} s", d.cutoff,
                           lambda x, f=d.filter: f.apply(x, edges="shrink")))
+    (kt, qt), (ke, qe) = TUNED[order], TUNED_EDGES[order]
+    tuned = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact",
+                   kappa=kt, mu=kt, q=qt)
+    edge = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact",
+                  kappa=ke, mu=ke, q=qe)
+    nested = tuned.filter.with_edges(edge.filter)
+    out.append(Method(f"central Jacobi κ=μ={kt:g} q={qt}, edges by κ=μ={ke:g} q={qe} "
+                      "(exact)‡", f"T={tuned.T:g} s / {edge.T:g} s", tuned.cutoff,
+                      lambda x, f=nested: f.apply(x, edges="shrink")))
     best = design(order=order, cutoff=target, fs=FS, kind="central", rule="exact",
                   minimize="noise_l2", kappas=(0.0, 0.5, 1.0, 2.0, 4.0), qs=(0, 1, 2, 3))
     dd = best.design

@@ -300,6 +300,45 @@ class FIRFilter(Filter):
             window = xm[..., newest - k:][..., ::-1]
             om[..., tail] = self.edge_fit.estimate(window, newest - tail + delay_samples)
 
+    def with_edges(self, inner: FIRFilter) -> FIRFilter:
+        """The same filter, with ``edges="shrink"`` estimates taken from ``inner``.
+
+        Where the window of this filter is incomplete, the estimate is ``inner``'s:
+        from its complete windows where they exist, from its own boundary kernels in its
+        (shorter) edge zone. Interior outputs are unchanged. The result is exact for
+        polynomials up to the smaller of the two exactness degrees at every sample.
+
+        Parameters
+        ----------
+        inner : FIRFilter
+            A shorter centred filter of the same order and rate with boundary kernels,
+            typically a lower-``q`` design tuned to the same cutoff
+            (:class:`jacobidiff.edges.NestedEdges`).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from jacobidiff import design
+        >>> long = design(order=2, cutoff=25, fs=1000, kind="central", kappa=1, mu=1,
+        ...               q=20).filter
+        >>> short = design(order=2, cutoff=25, fs=1000, kind="central", kappa=2, mu=2,
+        ...                q=2).filter
+        >>> f = long.with_edges(short)
+        >>> x = np.sin(2 * np.pi * 3 * np.arange(1000) / 1000)
+        >>> bool(np.array_equal(f.apply(x)[150:-150], long.apply(x)[150:-150]))
+        True
+        >>> bool(np.allclose(f.apply(x, edges="shrink")[:30], short.apply(x, edges="shrink")[:30]))
+        True
+        """
+        from .edges import NestedEdges
+
+        if not isinstance(inner, FIRFilter):
+            raise TypeError(f"inner must be an FIRFilter, got {type(inner).__name__}")
+        label = f"{self.name}, edges by {inner.name}"
+        return FIRFilter(self.taps, self.fs, self.order, self.delay, lead=self.lead,
+                         exactness_degree=self.degree, edge_fit=NestedEdges(self, inner),
+                         label=label, design=self.design)
+
     def stream(self, axis: int = -1) -> FIRStream:
         """Return a :class:`FIRStream` that filters chunk by chunk like ``apply(x)``."""
         return FIRStream(self, axis)

@@ -10,11 +10,11 @@
 """
 
 from .didim import DIDIMResult, identify_didim
-from .iterative import IterativeIDIMController, causal_jacobi_filters
+from .iterative import IterativeIDIMController, causal_jacobi_filters, friction_rows
 from .loop import BackwardDifference, ClosedLoopRun, noise_std_for_snr, pid_gains, run_closed_loop
 from .simplified import AdaptiveController, SimplifiedEstimate, SimplifiedModelEstimator
 
 __all__ = ["AdaptiveController", "BackwardDifference", "ClosedLoopRun", "DIDIMResult",
            "IterativeIDIMController", "SimplifiedEstimate", "SimplifiedModelEstimator",
-           "causal_jacobi_filters", "identify_didim", "noise_std_for_snr", "pid_gains",
-           "run_closed_loop"]
+           "causal_jacobi_filters", "friction_rows", "identify_didim", "noise_std_for_snr",
+           "pid_gains", "run_closed_loop"]
