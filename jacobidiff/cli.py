@@ -300,6 +300,37 @@ def noise_l2_parseval(filt: Filter) -> float:
     return float(math.sqrt(2.0 / filt.fs * integrate.simpson(power, x=f)))
 
 
+def noise_l1_impulse(filt: Filter, *, tol: float = 1e-12, max_length: int = 2**22) -> float:
+    """``sum_k |h_k|`` of any linear filter from its response to a unit impulse.
+
+    The impulse sits in the middle of a zero signal of length ``L``; ``L`` grows (x4 from
+    4096) until the response outside the central half holds less than ``tol`` of its
+    energy, so neither the truncation nor the filter's end handling (padding of a
+    forward-backward pass) reaches the sum. Units ``s^-n``.
+
+    Raises
+    ------
+    ValueError
+        If the response has not decayed within ``max_length`` samples.
+    """
+    import numpy as np
+
+    length = 4096
+    while True:
+        x = np.zeros(length)
+        x[length // 2] = 1.0
+        h = np.nan_to_num(np.asarray(filt.apply(x), dtype=float), nan=0.0)
+        quarter = length // 4
+        energy = float(np.sum(h * h))
+        tail = energy - float(np.sum(h[quarter:length - quarter] ** 2))
+        if tail <= tol * energy:
+            return float(np.sum(np.abs(h)))
+        if length >= max_length:
+            raise ValueError(f"the impulse response of {filt.name} has not decayed within "
+                             f"{max_length} samples")
+        length *= 4
+
+
 def stopband_max_db(filt: Filter, cutoff: float) -> float:
     """Largest normalized amplitude ``|H| / (2 pi f)^n / A(0+)`` in dB on ``[2 fc, fs/2]``.
 
@@ -338,8 +369,9 @@ class FilterMetrics:
         Number of taps and of future samples (``None`` for IIR filters).
     exactness_degree : int or None
         Largest polynomial degree reproduced exactly (FIR only).
-    noise_l1 : float or None
-        ``sum |h_k|`` (FIR only), units ``s^-n``.
+    noise_l1 : float
+        ``sum |h_k|``, units ``s^-n``: from the taps, or from the impulse response for IIR
+        filters (:func:`noise_l1_impulse`).
     noise_l2 : float
         ``sqrt(sum h_k^2)``: from the taps, or by Parseval for IIR filters
         (:func:`noise_l2_parseval`).
@@ -359,7 +391,7 @@ class FilterMetrics:
     ntaps: int | None
     lead: int | None
     exactness_degree: int | None
-    noise_l1: float | None
+    noise_l1: float
     noise_l2: float
     noise_l2_method: str
     stopband_max_db: float | None
@@ -410,7 +442,7 @@ def filter_metrics(filt: Filter, name: str | None = None) -> FilterMetrics:
         l1, l2, method = b.noise_l1, b.noise_l2, "taps"
     else:
         ntaps = lead = degree = None
-        l1, l2, method = None, noise_l2_parseval(filt), "parseval"
+        l1, l2, method = noise_l1_impulse(filt), noise_l2_parseval(filt), "parseval"
     return FilterMetrics(
         name=name or filt.name, order=filt.order, fs=filt.fs, cutoff_hz=fc,
         delay_s=filt.delay, ntaps=ntaps, lead=lead, exactness_degree=degree, noise_l1=l1,
@@ -584,7 +616,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     table = [head]
     for i, r in enumerate(rows, 1):
         table.append([str(i), _fmt(r.cutoff_hz, ".5g"), _fmt(r.delay_s, ".5g"),
-                      _fmt(r.ntaps), _fmt(r.exactness_degree), _fmt(r.noise_l1, ".5g"),
+                      _fmt(r.ntaps), _fmt(r.exactness_degree),
+                      _fmt(r.noise_l1, ".5g") + ("*" if r.noise_l2_method == "parseval" else ""),
                       _fmt(r.noise_l2, ".5g") + ("*" if r.noise_l2_method == "parseval" else ""),
                       _fmt(r.stopband_max_db, ".1f"), _fmt(r.first_lobe_db, ".1f"),
                       _fmt(r.rolloff_db_per_decade, ".1f")])
@@ -594,7 +627,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     for i, r in enumerate(rows, 1):
         print(f"{i}: {r.name}")
     if any(r.noise_l2_method == "parseval" for r in rows):
-        print("*: IIR filter, noise l2 from its response (Parseval)")
+        print("*: IIR filter, noise l1 from its impulse response, noise l2 from its response "
+              "(Parseval)")
     if args.plot:
         print(f"wrote {result['plot']}")
     return 0

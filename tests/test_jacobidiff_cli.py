@@ -168,7 +168,7 @@ def test_compare_subprocess_json_and_plot(tmp_path: Path) -> None:
     taps = np.asarray(_library_filters()[2].taps)
     assert sg["ntaps"] == 21 and sg["noise_l1"] == pytest.approx(np.sum(np.abs(taps)))
     assert sg["noise_l2"] == pytest.approx(np.sqrt(np.sum(taps**2)))
-    assert bw["ntaps"] is None and bw["noise_l1"] is None
+    assert bw["ntaps"] is None and bw["noise_l1"] > bw["noise_l2"] > 0
     assert bw["noise_l2_method"] == "parseval" and bw["first_lobe_db"] is None
     assert jac["exactness_degree"] == 4 and jac["first_lobe_db"] < -20
 
@@ -219,6 +219,28 @@ def test_parseval_noise_gain_is_independent_of_taps() -> None:
     h = signal.sosfilt(bw.sos, impulse)
     h = signal.lfilter(np.array([1.0, 0.0, -1.0]) * 50.0, [1.0], h)
     assert noise_l2_parseval(bw) == pytest.approx(np.sqrt(np.sum(h**2)), rel=1e-6)
+
+
+def test_impulse_noise_l1_against_scipy_and_taps() -> None:
+    from jacobidiff.cli import noise_l1_impulse
+
+    fir = SavitzkyGolay(2, 15, 4).realize(50.0)
+    assert noise_l1_impulse(fir) == pytest.approx(np.sum(np.abs(fir.taps)), rel=1e-12)
+    # causal Butterworth + difference: scipy's sosfilt / lfilter impulse response
+    bw = ButterworthDifference(1, 4, 5.0, zero_phase=False).realize(100.0)
+    impulse = np.zeros(20000)
+    impulse[0] = 1.0
+    h = signal.lfilter(np.array([1.0, 0.0, -1.0]) * 50.0, [1.0],
+                       signal.sosfilt(bw.sos, impulse))
+    assert noise_l1_impulse(bw) == pytest.approx(np.sum(np.abs(h)), rel=1e-6)
+    # zero phase: the forward-backward impulse response is the autocorrelation of the
+    # one-pass response; its l2 must equal the Parseval value
+    zp = ButterworthDifference(1, 4, 5.0).realize(100.0)
+    x = np.zeros(8192)
+    x[4096] = 1.0
+    hz = np.nan_to_num(np.asarray(zp.apply(x)))         # NaN: the two end samples
+    assert noise_l1_impulse(zp) == pytest.approx(np.sum(np.abs(hz)), rel=1e-9)
+    assert np.sqrt(np.sum(hz**2)) == pytest.approx(noise_l2_parseval(zp), rel=1e-6)
 
 
 def test_stopband_level_against_direct_dft() -> None:
