@@ -342,8 +342,15 @@ def _identify_columns(args: argparse.Namespace) -> int:
     if args.model == "mf-power":
         from modfunc import Bank
 
-        bank = Bank.normalized_jmf(1.0, l=_ints(args.mf_l, "--mf-l", 1),
-                                   k=_ints(args.mf_k, "--mf-k", 0))
+        ls = _ints(args.mf_l, "--mf-l", 1)
+        fns: list[Any] = []
+        if args.mf_family in ("jmf", "jmf+smf"):
+            fns += list(Bank.normalized_jmf(1.0, l=ls, k=_ints(args.mf_k, "--mf-k", 0)))
+        if args.mf_family in ("smf", "jmf+smf"):
+            from modfunc import SMF
+
+            fns += [SMF(float(li), 1.0) for li in ls]
+        bank = Bank(fns)
         if intervals is None:
             intervals = [0.5, 1.0]
     bar.step("build + solve")
@@ -408,6 +415,7 @@ def _columns_report(args: argparse.Namespace, path: Path, robot: RobotModel,
         "decimation": decimation,
         "trim_s": trim,
         "intervals_s": intervals if args.model in ("energy", "mf-power") else None,
+        "mf_family": args.mf_family if args.model == "mf-power" else None,
         "parameters": params,
         "cond": float(res.cond),
         "relative_residual_percent": float(res.relative_residual_percent),
@@ -741,7 +749,11 @@ def build_parser() -> argparse.ArgumentParser:
                        help="column data, mf-power: exponents l of the normalized JMF bank "
                             "(2.9), a range like 10-20 or a list (default 10-20)")
     ident.add_argument("--mf-k", default="0,1,2", metavar="K",
-                       help="mf-power: indices k of the bank (default 0,1,2)")
+                       help="mf-power: indices k of the JMF bank (default 0,1,2)")
+    ident.add_argument("--mf-family", default="jmf", choices=("jmf", "smf", "jmf+smf"),
+                       help="mf-power: modulating functions: the normalized JMF (2.9), the "
+                            "sine powers SMF sin^l, or both as in the source's Tables "
+                            "4.2/4.3 (default jmf)")
     ident.add_argument("--true-parameters", default=None, metavar="X1,X2,...",
                        help="column data: known parameters (e.g. from simulate); adds their "
                             "values and the errors in %% to the output")

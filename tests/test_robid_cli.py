@@ -272,6 +272,16 @@ def test_round_trip_1r_npz_with_noise_mf_power(tmp_path: Path) -> None:
     for p, x in zip(small["parameters"].values(), X, strict=True):
         assert p["true"] == x
         assert p["error_percent"] == pytest.approx(100 * (p["estimate"] - x) / x)
+    # the source's bank: the 33 JMF plus 11 sine powers; and the sine powers alone
+    assert out["mf_family"] == "jmf"
+    for family, n_functions in (("jmf+smf", 44), ("smf", 11)):
+        other = _json(_robid("identify", "--robot", "1r", "--data", str(path), "--model",
+                             "mf-power", "--differentiator", "jacobi", "--cutoff", "4",
+                             "--mf-family", family, "--json"))
+        assert other["mf_family"] == family
+        assert other["n_equations"] * 33 == out["n_equations"] * n_functions
+        err = 100 * (_estimates(other) - X) / X
+        assert np.max(np.abs(err)) < 5.0, (family, err)
 
 
 def test_round_trip_power_snr_kind(tmp_path: Path) -> None:
@@ -396,6 +406,7 @@ def test_malformed_column_files(tmp_path: Path, capsys: pytest.CaptureFixture[st
     (("--robot", "7r"), "invalid choice: '7r'"),
     (("--robot", "2r", "--model", "mf-power", "--mf-l", "a-b"), "--mf-l must be integers"),
     (("--robot", "2r", "--model", "mf-power", "--mf-k", "-1"), "--mf-k must be"),
+    (("--robot", "2r", "--model", "mf-power", "--mf-family", "hmf"), "invalid choice: 'hmf'"),
     (("--robot", "2r", "--true-parameters", "1,2"), "must give 8 values (ZZ1R, ZZ2"),
     (("--robot", "2r", "--true-parameters", "1,x"), "--true-parameters must be comma"),
     (("--robot", "2r", "--lsq", "svd"), "invalid choice: 'svd'"),
