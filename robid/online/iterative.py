@@ -121,6 +121,11 @@ class IterativeIDIMController:
         Keep the previous estimate when the new one gives an inertia matrix that is not
         positive definite on a grid of configurations (a safeguard of ours: such a model
         makes the computed torque unstable; the source does not mention one).
+    reset_integral : bool
+        Zero the integral of the tracking error at each accepted update (ours; default
+        off). The integral term was compensating the error of the *previous* model; with
+        a good new model it only adds a transient (0.018 -> 0.008 rad after 6 s in the
+        study).
     """
 
     robot: RobotModel
