@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .processing import FilterSet, MeasuredData, decimate, estimate_states, trim_edges
+from .processing import FilterSet, MeasuredData, States, decimate, estimate_states, trim_edges
 from .system import LinearSystem
 
 if TYPE_CHECKING:
@@ -40,8 +40,20 @@ def idim_system(data: MeasuredData, robot: RobotModel, filters: FilterSet, *,
     LinearSystem
         Rows ordered joint 1 (all samples), joint 2, ...; ``row_groups`` = joint index.
     """
-    st = estimate_states(data, filters, acceleration=True)
-    assert st.qdd is not None
+    return idim_system_from_states(estimate_states(data, filters, acceleration=True), robot,
+                                   decimation=decimation, trim=trim)
+
+
+def idim_system_from_states(st: States, robot: RobotModel, *, decimation: int = 10,
+                            trim: float = 0.0) -> LinearSystem:
+    """The IDIM system of already estimated states (see :func:`idim_system`).
+
+    For callers that also need the states themselves (data selection), so that the
+    filters run once.
+    """
+    if st.qdd is None:
+        raise ValueError("the IDIM needs the acceleration: estimate the states with "
+                         "acceleration=True")
     D = robot.regressor(st.q, st.qd, st.qdd)  # (s, n, c)
     Dd = decimate(D, decimation, axis=0)
     Yd = decimate(st.tau, decimation, axis=0)

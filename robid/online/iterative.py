@@ -200,15 +200,15 @@ class IterativeIDIMController:
         self._tau.append(np.array(tau_meas, dtype=float))
 
     def _identify(self, t: float) -> None:
-        from ..models.idim import idim_system
+        from ..models.idim import idim_system_from_states
 
         m = self._history_len
         q = np.asarray(self._q[-m:])
         tau = np.asarray(self._tau[-m:])
         tt = t - (np.arange(m)[::-1] + 1) / self.fs       # samples k-m .. k-1
         data = MeasuredRun(tt, q, tau)
-        sys_ = idim_system(data, self.robot, self._id_filters, decimation=1)
         st = estimate_states(data, self._id_filters, acceleration=True)
+        sys_ = idim_system_from_states(st, self.robot, decimation=1)
         keep_j = friction_rows(st.qd, self.fs, min_speed=self.min_speed,
                                guard=self.reversal_guard)          # (samples, joints)
         keep_s = np.ones(st.t.size, dtype=bool)

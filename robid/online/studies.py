@@ -141,7 +141,7 @@ def filter_bias(filters: str, duration: float = 15.0, seed: int = 1) -> list[flo
     the filters': this is the floor any closed loop with these filters starts from.
     Windows of 4.5 s every 1.5 s; rows near velocity reversals dropped as in the loop.
     """
-    from ..models.idim import idim_system
+    from ..models.idim import idim_system_from_states
     from ..models.processing import estimate_states
     from .iterative import friction_rows
     from .loop import MeasuredRun
@@ -157,9 +157,9 @@ def filter_bias(filters: str, duration: float = 15.0, seed: int = 1) -> list[flo
     n_win = round(4.5 * FS)
     for a in range(0, t.size - n_win + 1, round(1.5 * FS)):
         data = MeasuredRun(t[a:a + n_win], q[a:a + n_win], tau[a:a + n_win])
-        sys_ = idim_system(data, robot, fset, decimation=1)
-        qd_hat = estimate_states(data, fset, acceleration=True).qd
-        keep = friction_rows(qd_hat, FS, guard=_guard(filters)).T.reshape(-1)
+        st = estimate_states(data, fset, acceleration=True)
+        sys_ = idim_system_from_states(st, robot, decimation=1)
+        keep = friction_rows(st.qd, FS, guard=_guard(filters)).T.reshape(-1)
         est = np.linalg.lstsq(sys_.W[keep], sys_.Y[keep], rcond=None)[0]
         worst = np.maximum(worst, np.abs(100.0 * (est - X) / X))
     return [float(v) for v in worst]
