@@ -180,8 +180,9 @@ def _iterative_summary(run: ClosedLoopRun, ctrl: Any) -> dict[str, Any]:
 
 def _iterative(quick: bool) -> dict[str, Any]:
     out: dict[str, Any] = {"setup": SETUP_ITERATIVE, "parameters": list(PARAMS)}
-    run, ctrl = iterative_run(9.0 if quick else 15.0, jump=False)
+    run, ctrl = iterative_run(9.0 if quick else 15.0, jump=False, seed=ILIC_SEEDS[0])
     out["stationary"] = _iterative_summary(run, ctrl)
+    first = (run, out["stationary"])
     run, ctrl = iterative_run(9.0 if quick else 15.0, jump=False, filters="source")
     out["source_filters"] = _iterative_summary(run, ctrl)
     out["filter_bias"] = {f: filter_bias(f, 9.0 if quick else 15.0)
@@ -190,10 +191,14 @@ def _iterative(quick: bool) -> dict[str, Any]:
         run, ctrl = iterative_run(18.0, jump=True)
         out["jump"] = _iterative_summary(run, ctrl)
         sweep = []
-        for seed in ILIC_SEEDS:
-            run, ctrl = iterative_run(15.0, jump=False, seed=seed)
+        for seed in ILIC_SEEDS:     # the first seed is the stationary run above
+            if seed == ILIC_SEEDS[0]:
+                run, summary = first
+            else:
+                run, ctrl = iterative_run(15.0, jump=False, seed=seed)
+                summary = _iterative_summary(run, ctrl)
             after = [max(abs(e) for e in r["error_percent"])
-                     for r in _iterative_summary(run, ctrl)["identifications"] if r["t"] > 6]
+                     for r in summary["identifications"] if r["t"] > 6]
             sweep.append({"seed": seed, "max_error_after_6s": run.max_tracking_error(6.0),
                           "max_parameter_error_after_6s": max(after)})
         out["seeds"] = sweep
@@ -311,19 +316,16 @@ def _simplified(quick: bool) -> dict[str, Any]:
                 (10.0, 0.05, "faster_reference_window_0.05s", MAX_STEP_N),
                 (10.0, 0.1, "faster_reference_window_0.1s", MAX_STEP_N),
                 (10.0, 0.05, "faster_reference_window_0.05s_N_step_x100", 100 * MAX_STEP_N)):
-            run, ctrl = simplified_run(dur, jumps=False, amplitude=amp, window=win,
-                                       max_step_N=dN)
-            out[key] = simplified_summary(run, ctrl)
-            sweep = []
-            for ts in SPEED_SEEDS:
+            by_seed = {}
+            for ts in SPEED_SEEDS:      # the first seed is the study's reference (seed 1)
                 run, ctrl = simplified_run(dur, jumps=False, amplitude=amp, window=win,
                                            trajectory_seed=ts, max_step_N=dN)
-                sm = simplified_summary(run, ctrl)
-                sweep.append({"trajectory_seed": ts,
-                              "max_error_after_1s": sm["max_error_after_1s"],
-                              "M11_median_relative_error_after_1s":
-                                  sm["M11_median_relative_error_after_1s"]})
-            out[key]["seeds"] = sweep
+                by_seed[ts] = simplified_summary(run, ctrl)
+            out[key] = dict(by_seed[SPEED_SEEDS[0]])
+            out[key]["seeds"] = [
+                {"trajectory_seed": ts, "max_error_after_1s": sm["max_error_after_1s"],
+                 "M11_median_relative_error_after_1s": sm["M11_median_relative_error_after_1s"]}
+                for ts, sm in by_seed.items()]
     return out
 
 
