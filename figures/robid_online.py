@@ -21,10 +21,21 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
+
+
+def _save(fig: Any, path: Path, quick: bool) -> Path:
+    """Lay out, write (lower resolution in quick mode) and close ``fig``."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=90 if quick else 120)
+    plt.close(fig)
+    return path
 
 
 def iterative_figure(quick: bool, out: Path) -> Path:
@@ -56,11 +67,7 @@ def iterative_figure(quick: bool, out: Path) -> Path:
         ax.set_xlabel("t (s)")
     fig.suptitle("IDIM-ILIC (§3.4): IDIM at 4.5 s, then every 3 s on the last 4.5 s; causal "
                  "Jacobi kappa=0.94, mu=0, q=3, T=0.05/0.1/0.15 s")
-    fig.tight_layout()
-    path = out / "robid_online_iterative.png"
-    fig.savefig(path, dpi=90 if quick else 120)
-    plt.close(fig)
-    return path
+    return _save(fig, out / "robid_online_iterative.png", quick)
 
 
 def simplified_figure(quick: bool, out: Path) -> Path:
@@ -97,11 +104,7 @@ def simplified_figure(quick: bool, out: Path) -> Path:
     for ax in axes.ravel():
         ax.set_xlabel("t (s)")
     fig.suptitle("Chapter 5: simplified model, 0.1 s JMF (5.9) estimator, adaptive control")
-    fig.tight_layout()
-    path = out / "robid_online_simplified.png"
-    fig.savefig(path, dpi=90 if quick else 120)
-    plt.close(fig)
-    return path
+    return _save(fig, out / "robid_online_simplified.png", quick)
 
 
 def didim_figure(quick: bool, out: Path) -> Path:
@@ -123,11 +126,7 @@ def didim_figure(quick: bool, out: Path) -> Path:
     ax2.set_xlabel("Gauss-Newton iteration")
     ax2.set_ylabel("||tau - tau_sim|| / ||tau||")
     ax2.set_title(f"DIDIM from 0.5 X: {r['iterations']} Gauss-Newton steps")
-    fig.tight_layout()
-    path = out / "robid_online_didim.png"
-    fig.savefig(path, dpi=90 if quick else 120)
-    plt.close(fig)
-    return path
+    return _save(fig, out / "robid_online_didim.png", quick)
 
 
 def payload_figure(quick: bool, out: Path) -> Path:
@@ -156,11 +155,7 @@ def payload_figure(quick: bool, out: Path) -> Path:
     ax2.set_ylabel("estimate - true (SI)")
     ax2.legend(fontsize=8)
     ax2.set_title("payload of the 4R at 30 dB (one noise seed)", fontsize=9)
-    fig.tight_layout()
-    path = out / "robid_online_payload.png"
-    fig.savefig(path, dpi=90 if quick else 120)
-    plt.close(fig)
-    return path
+    return _save(fig, out / "robid_online_payload.png", quick)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
