@@ -220,3 +220,30 @@ def test_other_joint_counts(n: int) -> None:
     assert ok
     np.testing.assert_allclose(e.M, M, rtol=1e-3, atol=1e-4)
     np.testing.assert_allclose(e.N0, N0, atol=5e-3)
+
+
+@pytest.mark.slow
+def test_single_window_estimate_is_poor_without_the_bounded_step() -> None:
+    """Unbounded window estimates of M11 on a well-tracked smooth run: median error > 100 %."""
+    from robid.online.iterative import IterativeIDIMController, causal_jacobi_filters
+    from robid.online.loop import pid_gains, run_closed_loop
+    from robid.online.simplified import true_simplified_terms
+    from robid.robots import TwoR
+    from robid.trajectories import QuinticViaPoints
+
+    robot = TwoR()
+    X = robot.reference_parameters
+    kp, kd, ki = pid_gains([10.0, 10.0])
+    exact = IterativeIDIMController(robot, X, kp, kd, ki, causal_jacobi_filters(FS),
+                                    period=1e3)      # the true model, never re-identified
+    traj = QuinticViaPoints.random(9, 2, duration=8.0, low=-1, high=1, seed=1)
+    run = run_closed_loop(robot, X, exact, traj, FS, 8.0)
+    for held in (False, True):
+        est = SimplifiedModelEstimator(2, FS, 0.1, held_torque=held)
+        n = est.n_window
+        rel = []
+        for k in range(n, run.t.size, 10):
+            e, _ = est.solve(run.q_meas[k - n + 1:k + 1], run.tau_meas[k - n + 1:k + 1])
+            Mt, _ = true_simplified_terms(robot, X, run.q[k:k + 1], run.qd[k:k + 1])
+            rel.append(abs(e.M[0, 0] - Mt[0, 0, 0]) / Mt[0, 0, 0])
+        assert np.median(rel) > 1.0, (held, np.median(rel))

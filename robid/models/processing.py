@@ -149,7 +149,7 @@ class HeldInput:
     computed from held samples therefore refers to the instant ``Ts / 2`` later than the
     wrapped filter's delay says. Ignoring it misaligns the torque with the states by half
     a sample, which is enough to bias the small parameters of a 1 kHz closed-loop IDIM by
-    tens of percent (``tests/test_robid_online_iterative.py``).
+    more than 10 % (``tests/test_robid_online_iterative.py``).
 
     Parameters
     ----------

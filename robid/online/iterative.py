@@ -115,8 +115,9 @@ class IterativeIDIMController:
         estimates refer to half a period later than the torque filter's delay
         (:class:`robid.models.processing.HeldInput`). ``True`` (default) corrects the time
         line; ``False`` treats the samples as instantaneous values (the source says
-        nothing). On the 2R at 1 kHz the half-sample misalignment alone biases ``Fv1``
-        by about 20 % and ``LMY2`` by about 10 %.
+        nothing). On the 2R at 1 kHz the half-sample misalignment alone puts the worst
+        parameter more than 10 % off (under 1 % corrected;
+        ``test_held_torque_alignment_removes_the_half_sample_bias``).
     reject_non_physical : bool
         Keep the previous estimate when the new one gives an inertia matrix that is not
         positive definite on a grid of configurations (a safeguard of ours: such a model
@@ -124,8 +125,7 @@ class IterativeIDIMController:
     reset_integral : bool
         Zero the integral of the tracking error at each accepted update (ours; default
         off). The integral term was compensating the error of the *previous* model; with
-        a good new model it only adds a transient (0.018 -> 0.008 rad after 6 s in the
-        study).
+        a good new model it only adds a transient.
     """
 
     robot: RobotModel
