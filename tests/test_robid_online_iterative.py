@@ -72,13 +72,13 @@ def test_held_torque_alignment_removes_the_half_sample_bias() -> None:
     from robid.models.idim import idim_system
     from robid.models.processing import HeldInput, estimate_states
     from robid.online.iterative import friction_rows
+    from robid.online.loop import MeasuredRun
 
     run, _ = iterative_run(9.0, jump=False)
     X = TwoR().reference_parameters
     fset = causal_jacobi_filters(1000.0, q=3, windows=(0.05, 0.1, 0.15))
     sel = (run.t >= 5.0) & (run.t < 9.0)       # after the first update's transient
     data = run.measured()
-    from robid.online.loop import MeasuredRun
     part = MeasuredRun(data.t[sel], data.q[sel], data.tau[sel])
     worst = {}
     for held in (False, True):

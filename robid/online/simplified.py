@@ -35,7 +35,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -43,6 +43,9 @@ from numpy.typing import ArrayLike, NDArray
 from jacobidiff import _validation as check
 
 from .loop import Array, BackwardDifference
+
+if TYPE_CHECKING:
+    from modfunc import Bank
 
 
 def jmf_family(T: float, l: Sequence[int] = range(10, 31),  # noqa: E741
@@ -59,15 +62,15 @@ def _step_bound(name: str, value: float) -> float:
     return check.real(name, value, low=0.0, low_open=True)
 
 
-def _cell_integrals(bank: object, fs: float, n_window: int) -> Array:
+def _cell_integrals(bank: Bank, fs: float, n_window: int) -> Array:
     """``int_{t_k}^{t_k + Ts} g`` for every function and sample of the window (last: 0)."""
     x, w = np.polynomial.legendre.leggauss(8)
     Ts = 1.0 / fs
     T = (n_window - 1) * Ts
     left = np.arange(n_window - 1) * Ts
     nodes = np.clip(left[:, None] + 0.5 * Ts * (x + 1.0), 0.0, T)    # (cells, 8)
-    out = np.zeros((len(bank.functions), n_window))                 # type: ignore[attr-defined]
-    for r, g in enumerate(bank.functions):                          # type: ignore[attr-defined]
+    out = np.zeros((len(bank.functions), n_window))
+    for r, g in enumerate(bank.functions):
         out[r, :-1] = 0.5 * Ts * (np.real(g(nodes)) @ w)
     return out
 
