@@ -11,14 +11,16 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Literal, NamedTuple, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validation as check
-from ._convolution import aligned_convolve, valid_convolve
+from ._convolution import aligned_convolve
 from .moments import exactness_degree as _exactness_degree
+from .streaming import FIRStream
 
 if TYPE_CHECKING:
     import control
@@ -31,6 +33,50 @@ EDGE_MODES: tuple[str, ...] = ("nan", "shrink", "trim")
 
 #: Largest taps x frequencies product evaluated with an explicit phasor matrix.
 _PHASOR_MATRIX_MAX = 4_000_000
+
+
+class ArrayAdapter(NamedTuple):
+    """How :meth:`FIRFilter.apply` handles an array type of a higher layer (e.g. dask).
+
+    ``accepts(x)`` says whether ``x`` is of that type (without importing its library);
+    ``apply(filter, x, axis, edges)`` filters it and returns the same kind of array.
+    """
+
+    accepts: Callable[[Any], bool]
+    apply: Callable[[Any, Any, int, str], Any]
+
+
+# Extension points filled by higher layers when ``jacobidiff`` is imported (dependency
+# inversion): this module never imports them, so the layering has no cycle.
+_ARRAY_ADAPTERS: list[ArrayAdapter] = []
+_FILTER_EXTENSIONS: dict[str, Callable[..., Any]] = {}
+
+
+def register_array_adapter(adapter: ArrayAdapter) -> None:
+    """Let :meth:`Filter.apply` accept another array type (used by ``jacobidiff.chunked``)."""
+    if adapter not in _ARRAY_ADAPTERS:
+        _ARRAY_ADAPTERS.append(adapter)
+
+
+def array_adapter(x: Any) -> ArrayAdapter | None:
+    """The registered adapter that accepts ``x``, or ``None`` for in-memory arrays."""
+    for adapter in _ARRAY_ADAPTERS:
+        if adapter.accepts(x):
+            return adapter
+    return None
+
+
+def register_filter_extension(name: str, function: Callable[..., Any]) -> None:
+    """Provide the implementation of ``FIRFilter.<name>`` (``export``, ``quantize``)."""
+    _FILTER_EXTENSIONS[name] = function
+
+
+def _extension(name: str) -> Callable[..., Any]:
+    try:
+        return _FILTER_EXTENSIONS[name]
+    except KeyError:
+        raise RuntimeError(f"FIRFilter.{name} is provided by a jacobidiff module that is "
+                           "not installed or not imported") from None
 
 class EdgeFit(Protocol):
     """Boundary estimator for ``edges="shrink"``, e.g. a ``WeightedFit``.
@@ -257,6 +303,9 @@ class FIRFilter(Filter):
             ``y[..., i]`` estimates ``x^(order)`` at ``t_i - delay``.
         """
         check.choice("edges", edges, EDGE_MODES)
+        adapter = array_adapter(x)
+        if adapter is not None:
+            return adapter.apply(self, x, axis, edges)
         arr = check.signal("x", x, axis=axis)
         length = arr.shape[axis]
         first = self.ntaps - 1 - self.lead  # first output with a complete window
@@ -340,7 +389,8 @@ class FIRFilter(Filter):
                          label=label, design=self.design)
 
     def stream(self, axis: int = -1) -> FIRStream:
-        """Return a :class:`FIRStream` that filters chunk by chunk like ``apply(x)``."""
+        """Return a :class:`~jacobidiff.streaming.FIRStream` that filters chunk by chunk
+        like ``apply(x)``."""
         return FIRStream(self, axis)
 
     def response(self, f_hz: ArrayLike) -> NDArray[np.complex128]:
@@ -362,6 +412,21 @@ class FIRFilter(Filter):
         return np.asarray(h_of_w.reshape(f.shape))
 
     # --- exports --------------------------------------------------------------------
+    def export(self, format: str, *args: Any, **options: Any) -> Any:
+        """Deployable representation of this filter (C, CMSIS-DSP, JSON, NPZ, CSV).
+
+        Implemented by :func:`jacobidiff.export.export_filter`; see it for the formats
+        and options.
+        """
+        return _extension("export")(self, format, *args, **options)
+
+    def quantize(self, dtype: str, *args: Any, **options: Any) -> Any:
+        """Quantized taps (``float32``, ``q15``, ``q31``) and their analysis.
+
+        Implemented by :func:`jacobidiff.fixedpoint.quantize`; see it for the options.
+        """
+        return _extension("quantize")(self, dtype, *args, **options)
+
     def to_dlti(self) -> _signal.dlti:
         """Causal realization as :class:`scipy.signal.dlti` (``dt = 1/fs``).
 
@@ -391,56 +456,3 @@ class FIRFilter(Filter):
         den = np.zeros(self.ntaps)
         den[0] = 1.0
         return control.tf(self.taps.tolist(), den.tolist(), 1.0 / self.fs_hz)
-
-
-class FIRStream:
-    """Stateful chunk-by-chunk application of a :class:`FIRFilter`.
-
-    Concatenating the outputs of :meth:`push` and of :meth:`finish` along the time axis
-    gives ``filter.apply(x)`` for the concatenated input (to rounding). A filter with
-    ``lead`` future samples holds back its last ``lead`` outputs until :meth:`finish`.
-    """
-
-    def __init__(self, fir: FIRFilter, axis: int = -1) -> None:
-        self._fir = fir
-        self._axis = axis
-        self._buffer: NDArray | None = None  # last K samples, time on the last axis
-        self._seen = 0
-
-    @property
-    def samples_seen(self) -> int:
-        """Number of input samples pushed so far."""
-        return self._seen
-
-    def push(self, chunk: ArrayLike) -> NDArray:
-        """Filter the next samples; returns the outputs that are now determined."""
-        arr = np.moveaxis(check.signal("chunk", chunk, axis=self._axis, min_length=0), self._axis,
-                          -1)
-        fir = self._fir
-        k = fir.ntaps - 1
-        if self._buffer is None:
-            self._buffer = np.zeros((*arr.shape[:-1], 0), dtype=arr.dtype)
-        elif self._buffer.shape[:-1] != arr.shape[:-1]:
-            raise ValueError(f"chunk shape {arr.shape} does not match earlier chunks "
-                             f"(other axes {self._buffer.shape[:-1]})")
-        joined = np.concatenate([self._buffer, arr], axis=-1)
-        m = arr.shape[-1]
-        n0 = self._seen
-        # causal outputs c[j] for j = n0 .. n0+m-1: complete once j >= k
-        c = np.full((*arr.shape[:-1], m), np.nan,
-                    dtype=np.result_type(arr.dtype, fir.taps.dtype, np.float64))
-        valid = valid_convolve(joined, fir.taps, -1)
-        if valid.shape[-1]:
-            c[..., m - valid.shape[-1]:] = valid
-        self._buffer = joined[..., max(0, joined.shape[-1] - k):]
-        self._seen += m
-        skip = max(0, min(m, fir.lead - n0))  # c[j] answers y[j - lead]; j < lead has no slot
-        return np.moveaxis(c[..., skip:], -1, self._axis)
-
-    def finish(self) -> NDArray:
-        """Return the held-back outputs (NaN: their windows reach past the signal's end)."""
-        fir = self._fir
-        shape = (() if self._buffer is None else self._buffer.shape[:-1])
-        count = min(fir.lead, self._seen)
-        dtype = np.result_type(fir.taps.dtype, np.float64)
-        return np.moveaxis(np.full((*shape, count), np.nan, dtype=dtype), -1, self._axis)
