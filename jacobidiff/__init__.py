@@ -14,9 +14,9 @@ from .continuous import continuous_response
 from .cutoff import cutoff, shape_metrics
 from .designs import CausalJacobi, CentralJacobi, optimal_xi
 from .filters import Filter, FIRFilter, TrimmedEstimate
-from .streaming import FIRStream
 from .frequency import FrequencyResponse
 from .plotting import bode_plot
+from .streaming import FIRStream
 from .tuning import Design, design, match_cutoff
 
 __all__ = [

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from . import _validation as check
+from ._extensions import register_filter_extension
 
 if TYPE_CHECKING:
     from .designs import _JacobiBase
@@ -286,3 +287,6 @@ def discretization_error(design: _JacobiBase, filt: Filter, f_max: float) -> flo
     hc = continuous_complex(design, f, filt.fs)
     hd = filt.response(f)
     return float(np.max(np.abs(hd - hc) / (2 * np.pi * f) ** filt.order))
+
+
+register_filter_extension("error_bounds", error_bounds)

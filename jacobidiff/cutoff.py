@@ -40,6 +40,7 @@ from numpy.typing import NDArray
 from scipy import special
 
 from . import _validation as check
+from ._extensions import register_filter_extension
 
 if TYPE_CHECKING:
     from .designs import _JacobiBase
@@ -323,3 +324,7 @@ def shape_metrics(filt: Filter) -> ShapeMetrics:
                  if good.sum() >= 2 else math.nan)
     return ShapeMetrics(cutoff=fc, reference=ref, overshoot_db=over, first_lobe_db=lobe_db,
                         first_lobe_hz=lobe_hz, rolloff_db_per_decade=slope)
+
+
+register_filter_extension("cutoff", cutoff)
+register_filter_extension("response_cutoff", cutoff)

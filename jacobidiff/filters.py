@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass
-from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Literal, NamedTuple, Protocol
 
 import numpy as np
@@ -19,6 +18,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _validation as check
 from ._convolution import aligned_convolve
+from ._extensions import ArrayAdapter as ArrayAdapter  # re-exported for adapters
+from ._extensions import array_adapter, extension
+from ._extensions import register_array_adapter as register_array_adapter
+from ._extensions import register_filter_extension as register_filter_extension
 from .moments import exactness_degree as _exactness_degree
 from .streaming import FIRStream
 
@@ -34,49 +37,6 @@ EDGE_MODES: tuple[str, ...] = ("nan", "shrink", "trim")
 #: Largest taps x frequencies product evaluated with an explicit phasor matrix.
 _PHASOR_MATRIX_MAX = 4_000_000
 
-
-class ArrayAdapter(NamedTuple):
-    """How :meth:`FIRFilter.apply` handles an array type of a higher layer (e.g. dask).
-
-    ``accepts(x)`` says whether ``x`` is of that type (without importing its library);
-    ``apply(filter, x, axis, edges)`` filters it and returns the same kind of array.
-    """
-
-    accepts: Callable[[Any], bool]
-    apply: Callable[[Any, Any, int, str], Any]
-
-
-# Extension points filled by higher layers when ``jacobidiff`` is imported (dependency
-# inversion): this module never imports them, so the layering has no cycle.
-_ARRAY_ADAPTERS: list[ArrayAdapter] = []
-_FILTER_EXTENSIONS: dict[str, Callable[..., Any]] = {}
-
-
-def register_array_adapter(adapter: ArrayAdapter) -> None:
-    """Let :meth:`Filter.apply` accept another array type (used by ``jacobidiff.chunked``)."""
-    if adapter not in _ARRAY_ADAPTERS:
-        _ARRAY_ADAPTERS.append(adapter)
-
-
-def array_adapter(x: Any) -> ArrayAdapter | None:
-    """The registered adapter that accepts ``x``, or ``None`` for in-memory arrays."""
-    for adapter in _ARRAY_ADAPTERS:
-        if adapter.accepts(x):
-            return adapter
-    return None
-
-
-def register_filter_extension(name: str, function: Callable[..., Any]) -> None:
-    """Provide the implementation of ``FIRFilter.<name>`` (``export``, ``quantize``)."""
-    _FILTER_EXTENSIONS[name] = function
-
-
-def _extension(name: str) -> Callable[..., Any]:
-    try:
-        return _FILTER_EXTENSIONS[name]
-    except KeyError:
-        raise RuntimeError(f"FIRFilter.{name} is provided by a jacobidiff module that is "
-                           "not installed or not imported") from None
 
 class EdgeFit(Protocol):
     """Boundary estimator for ``edges="shrink"``, e.g. a ``WeightedFit``.
@@ -163,16 +123,14 @@ class Filter(abc.ABC):
                                  order=self.order, delay=self.delay, label=self.name)
 
     def cutoff(self, definition: str = "-3dB") -> float:
-        """Cutoff frequency in Hz; see :func:`jacobidiff.cutoff.cutoff` for the definitions."""
-        from .cutoff import cutoff
-
-        return cutoff(self, definition=definition)
+        """Cutoff frequency in Hz; the same as :func:`jacobidiff.cutoff.cutoff` (``cutoff(f)``),
+        which implements it and lists the definitions."""
+        return extension("cutoff")(self, definition=definition)
 
     def error_bounds(self) -> Any:
-        """Noise, truncation and delay bounds; see :func:`jacobidiff.bounds.error_bounds`."""
-        from .bounds import error_bounds
-
-        return error_bounds(self)
+        """Noise, truncation and delay bounds; the same as
+        :func:`jacobidiff.bounds.error_bounds` (``error_bounds(f)``), which implements it."""
+        return extension("error_bounds")(self)
 
 
 @dataclass(frozen=True, eq=False)
@@ -418,14 +376,14 @@ class FIRFilter(Filter):
         Implemented by :func:`jacobidiff.export.export_filter`; see it for the formats
         and options.
         """
-        return _extension("export")(self, format, *args, **options)
+        return extension("export")(self, format, *args, **options)
 
     def quantize(self, dtype: str, *args: Any, **options: Any) -> Any:
         """Quantized taps (``float32``, ``q15``, ``q31``) and their analysis.
 
         Implemented by :func:`jacobidiff.fixedpoint.quantize`; see it for the options.
         """
-        return _extension("quantize")(self, dtype, *args, **options)
+        return extension("quantize")(self, dtype, *args, **options)
 
     def to_dlti(self) -> _signal.dlti:
         """Causal realization as :class:`scipy.signal.dlti` (``dt = 1/fs``).

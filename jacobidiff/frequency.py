@@ -21,6 +21,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._extensions import extension
+
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
@@ -215,9 +217,7 @@ class FrequencyResponse:
         ``A(0+)`` is taken as ``A`` at the first positive grid frequency unless
         ``reference`` is given; use :meth:`jacobidiff.Filter.cutoff` for the exact value.
         """
-        from .cutoff import cutoff
-
-        return cutoff(self, reference=reference)
+        return extension("response_cutoff")(self, reference=reference)
 
     # --- plotting ------------------------------------------------------------------------------
     def plot(self, **kwargs: Any) -> tuple[Figure, Any]:
@@ -227,9 +227,7 @@ class FrequencyResponse:
         -------
         (Figure, ndarray of Axes)
         """
-        from .plotting import bode_plot
-
-        return bode_plot([self], **kwargs)
+        return extension("response_plot")([self], **kwargs)  # type: ignore[no-any-return]
 
     @property
     def nyquist(self) -> float:

@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validation as check
+from ._extensions import register_filter_extension
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -174,3 +175,6 @@ def bode_plot(items: Sequence[Filter | FrequencyResponse] | Filter | FrequencyRe
     if title:
         fig.suptitle(title)
     return fig, ax
+
+
+register_filter_extension("response_plot", bode_plot)
