@@ -1,0 +1,393 @@
+"""The Panel layout of the designer: controls bound to one state, Bokeh plots, tables, exports.
+
+Everything shown is computed by :mod:`jacobidiff.gui.model` and
+:mod:`jacobidiff.gui.signals` from :class:`~jacobidiff.gui.state.DesignerState`; the
+controls are generated from its parameters (``from_param``) and a single function of the
+state, :meth:`Designer.refresh`, bound with ``pn.bind(..., watch=True)``, pushes the new
+data into the Bokeh sources (named, so the browser test reads them:
+``Bokeh.documents[0].get_model_by_name("magnitude")``). A value the library rejects shows
+its message next to its control and leaves the last good plots in place.
+
+Panel and Bokeh are imported here, never by ``import jacobidiff``.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import panel as pn
+from bokeh.models import ColumnDataSource
+from bokeh.models.annotations import Span
+from bokeh.models.widgets.tables import DataTable, NumberFormatter, StringFormatter, TableColumn
+from bokeh.palettes import Category10
+from bokeh.plotting import figure
+
+from ..filters import Filter
+from . import model
+from .signals import Signal, builtin_signal, csv_signal, estimate
+from .state import URL_PARAMETERS, DesignerState
+
+#: Parameters whose change recomputes the design and its plots.
+DESIGN_PARAMETERS: tuple[str, ...] = ("kind", "order", "fs", "window", "cutoff", "T", "N",
+                                      "kappa", "mu", "q", "xi", "rule", "automatic",
+                                      "reject", "comparators", "saved")
+#: Parameters whose change recomputes only the time-domain tab.
+SIGNAL_PARAMETERS: tuple[str, ...] = ("edges", "signal", "csv")
+#: Controls that can show an error message, in the order of the sidebar.
+LABELS: dict[str, str] = {
+    "kind": "kind", "order": "order n", "fs": "fs (Hz)", "window": "window by",
+    "cutoff": "cutoff (Hz)", "T": "T (s)", "N": "N (intervals)", "kappa": "κ (newest end)",
+    "mu": "μ (oldest end)", "q": "q", "xi": "ξ ('optimal' or 0..1)", "rule": "rule",
+    "edges": "edges", "reject": "reject (Hz, automatic)",
+}
+_COLORS = Category10[10]
+_TABLE_FIELDS: tuple[tuple[str, str], ...] = (
+    ("name", "filter"), ("cutoff_hz", "cutoff (Hz)"), ("delay_s", "delay (s)"),
+    ("ntaps", "taps"), ("exactness_degree", "exact degree"), ("noise_l1", "Σ|h| (s^-n)"),
+    ("noise_l2", "√Σh² (s^-n)"), ("truncation_moment", "truncation coeff."))
+
+
+def _finite(values: Any) -> list[float]:
+    """Plain floats with ``nan`` where not finite (JSON-safe for Bokeh)."""
+    a = np.asarray(values, dtype=float)
+    return [float(v) if math.isfinite(v) else math.nan for v in a]
+
+
+def _cell(value: Any) -> Any:
+    if value is None:
+        return math.nan
+    return value
+
+
+class Designer:
+    """One session of the designer: its state, Bokeh sources, plots and layout.
+
+    Parameters
+    ----------
+    state : DesignerState, optional
+        The state to show (a new default one if omitted).
+    """
+
+    def __init__(self, state: DesignerState | None = None) -> None:
+        self.state = state or DesignerState()
+        initial: dict[str, dict[str, list[Any]]] = {
+            "magnitude": {"f": [], "y": [], "ideal": []},
+            "phase": {"f": [], "y": []},
+            "group-delay": {"f": [], "y": []},
+            "amplitude": {"f": [], "y": [], "ideal": []},
+            "taps": {"k": [], "t": [], "h": []},
+            "overlay-magnitude": {"xs": [], "ys": [], "label": [], "color": []},
+            "overlay-phase": {"xs": [], "ys": [], "label": [], "color": []},
+            "overlay-group-delay": {"xs": [], "ys": [], "label": [], "color": []},
+            "overlay-amplitude": {"xs": [], "ys": [], "label": [], "color": []},
+            "summary": {key: [] for key, _ in _TABLE_FIELDS},
+            "runners-up": {},
+            "signal": {"t": [], "x": []},
+            "estimate": {"t": [], "y": []},
+            "truth": {"t": [], "y": []},
+        }
+        self.sources = {name: ColumnDataSource(data, name=name)
+                        for name, data in initial.items()}
+        self.cutoff_span = Span(location=0.0, dimension="height", line_dash="dashed",
+                                line_color="#d62728", name="cutoff-span")
+        self.errors = {name: pn.pane.Alert("", alert_type="danger", visible=False,
+                                           css_classes=[f"jd-error-{name}"], margin=(0, 5))
+                       for name in (*LABELS, "general", "signal")}
+        self.status = pn.pane.Markdown("", css_classes=["jd-status"])
+        self.signal_status = pn.pane.Markdown("", css_classes=["jd-signal-status"])
+        self.realized: model.Realized | None = None
+        self.overlays: list[Filter] = []
+        self.plots = self._frequency_plots()
+        self.time_plots = self._time_plots()
+        self.layout = self._layout()
+        bind: Any = pn.bind
+        bind(self.refresh, **{p: self.state.param[p] for p in DESIGN_PARAMETERS}, watch=True)
+        bind(self.refresh_signal, **{p: self.state.param[p] for p in SIGNAL_PARAMETERS},
+             watch=True)
+        self.refresh()
+
+    # --- construction --------------------------------------------------------------------
+    def _frequency_plots(self) -> list[Any]:
+        tools = "pan,wheel_zoom,box_zoom,reset,save"
+        mag = figure(height=260, sizing_mode="stretch_width", x_axis_type="log", tools=tools,
+                     title="magnitude (dB), cutoff dashed", x_axis_label="f (Hz)",
+                     y_axis_label="|H| (dB)")
+        xr = mag.x_range
+        phase = figure(height=220, sizing_mode="stretch_width", x_axis_type="log", x_range=xr,
+                       tools=tools, title="unwrapped phase (°)", x_axis_label="f (Hz)")
+        gd = figure(height=220, sizing_mode="stretch_width", x_axis_type="log", x_range=xr,
+                    tools=tools, title="group delay (s)", x_axis_label="f (Hz)")
+        amp = figure(height=220, sizing_mode="stretch_width", x_axis_type="log", x_range=xr,
+                     tools=tools, title="normalized amplitude |H|/|ω|^n against the ideal",
+                     x_axis_label="f (Hz)")
+        taps = figure(height=220, sizing_mode="stretch_width", tools=tools,
+                      title="taps h[k] (impulse response)", x_axis_label="k (0 = newest)")
+        for fig, key in ((mag, "magnitude"), (phase, "phase"), (gd, "group-delay"),
+                         (amp, "amplitude")):
+            over = self.sources[f"overlay-{key}"]
+            fig.multi_line("xs", "ys", source=over, line_color="color", line_width=1.5,
+                           legend_field="label")
+            fig.line("f", "y", source=self.sources[key], line_width=2.5, color=_COLORS[0],
+                     legend_label="design")
+            fig.legend.location = "bottom_left"
+            fig.legend.label_text_font_size = "8pt"
+            fig.legend.click_policy = "hide"
+        mag.line("f", "ideal", source=self.sources["magnitude"], color="black",
+                 line_dash="dotted", legend_label="ideal (jω)^n")
+        amp.line("f", "ideal", source=self.sources["amplitude"], color="black",
+                 line_dash="dotted", legend_label="ideal")
+        mag.add_layout(self.cutoff_span)
+        taps.segment("k", 0, "k", "h", source=self.sources["taps"], color=_COLORS[0])
+        taps.scatter("k", "h", source=self.sources["taps"], size=3, color=_COLORS[0])
+        return [mag, phase, gd, amp, taps]
+
+    def _time_plots(self) -> list[Any]:
+        tools = "pan,wheel_zoom,box_zoom,reset,save"
+        sig = figure(height=220, sizing_mode="stretch_width", tools=tools, title="signal",
+                     x_axis_label="t (s)")
+        sig.line("t", "x", source=self.sources["signal"], color="#7f7f7f")
+        est = figure(height=260, sizing_mode="stretch_width", tools=tools, x_range=sig.x_range,
+                     title="estimate (at t - delay) and truth", x_axis_label="t (s)")
+        est.line("t", "y", source=self.sources["truth"], color="black", line_dash="dashed",
+                 legend_label="truth")
+        est.line("t", "y", source=self.sources["estimate"], color=_COLORS[0], line_width=1.5,
+                 legend_label="estimate")
+        est.legend.location = "top_left"
+        return [sig, est]
+
+    def _control(self, name: str, **kwargs: Any) -> pn.Column:
+        factory = kwargs.pop("widget")
+        w = factory.from_param(self.state.param[name], name=LABELS.get(name, name),
+                               css_classes=[f"jd-{name}"], **kwargs)
+        return pn.Column(w, self.errors[name], margin=0)
+
+    def _layout(self) -> Any:
+        st = self.state
+        w = pn.widgets
+        controls = pn.Column(
+            self._control("kind", widget=w.RadioButtonGroup),
+            self._control("order", widget=w.IntInput),
+            self._control("fs", widget=w.FloatInput),
+            self._control("window", widget=w.RadioButtonGroup),
+            self._control("cutoff", widget=w.FloatInput),
+            self._control("T", widget=w.FloatInput),
+            self._control("N", widget=w.IntInput),
+            self._control("kappa", widget=w.FloatInput),
+            self._control("mu", widget=w.FloatInput),
+            self._control("q", widget=w.IntInput),
+            self._control("xi", widget=w.TextInput),
+            self._control("rule", widget=w.Select),
+            w.Checkbox.from_param(st.param.automatic, name="automatic (choose κ, μ, q, ξ)",
+                                  css_classes=["jd-automatic"]),
+            self._control("reject", widget=w.TextInput),
+            pn.pane.Markdown("**overlays**: comparators tuned to the same cutoff"),
+            w.CheckBoxGroup.from_param(st.param.comparators, name="comparators",
+                                       css_classes=["jd-comparators"]),
+            pn.Row(w.Button.from_param(st.param.save, name="save design",
+                                       css_classes=["jd-save"]),
+                   w.Button.from_param(st.param.clear, name="clear saved",
+                                       css_classes=["jd-clear"])),
+            self.errors["general"],
+            width=300)
+        mag, phase, gd, amp, taps = self.plots
+        runners = self._table("runners-up", [])
+        self.runners_table = runners
+        frequency = pn.Column(self.status, pn.pane.Bokeh(mag), pn.pane.Bokeh(phase),
+                              pn.pane.Bokeh(gd), pn.pane.Bokeh(amp), pn.pane.Bokeh(taps),
+                              sizing_mode="stretch_width")
+        table = pn.Column(
+            pn.pane.Markdown("Figures of merit of the design and its overlays (cutoff: "
+                             "-3 dB of the normalized amplitude; noise gains in s^-n; the "
+                             "truncation bound is the coefficient times max|x^(d+1)|)."),
+            pn.pane.Bokeh(self._table("summary", _TABLE_FIELDS)),
+            pn.pane.Markdown("**Runners-up of the automatic design** (best first)"),
+            pn.pane.Bokeh(runners), sizing_mode="stretch_width")
+        time = pn.Column(
+            pn.Row(w.Select.from_param(st.param.signal, name="signal",
+                                       css_classes=["jd-signal"]),
+                   w.FileInput.from_param(st.param.csv, name="CSV", accept=".csv,.txt",
+                                          css_classes=["jd-csv"]),
+                   self._control("edges", widget=w.Select)),
+            self.errors["signal"], self.signal_status,
+            pn.pane.Bokeh(self.time_plots[0]), pn.pane.Bokeh(self.time_plots[1]),
+            sizing_mode="stretch_width")
+        self.spec_text = w.TextAreaInput(name="spec JSON (jacobidiff compare --spec)",
+                                         disabled=True, height=220,
+                                         css_classes=["jd-spec"])
+        self.snippet_text = w.TextAreaInput(name="Python", disabled=True, height=180,
+                                            css_classes=["jd-snippet"])
+        self.header_text = w.TextAreaInput(name="C header", disabled=True, height=180,
+                                           css_classes=["jd-header"])
+        downloads = pn.Row(
+            w.FileDownload(callback=self._download("spec"), filename="design.json",
+                           label="spec JSON", css_classes=["jd-download-spec"]),
+            w.FileDownload(callback=self._download("python"), filename="design.py",
+                           label="Python", css_classes=["jd-download-python"]),
+            w.FileDownload(callback=self._download("header"), filename="design.h",
+                           label="C header", css_classes=["jd-download-header"]),
+            w.FileDownload(callback=self._download("png"), filename="bode.png",
+                           label="PNG", css_classes=["jd-download-png"]),
+            w.FileDownload(callback=self._download("svg"), filename="bode.svg",
+                           label="SVG", css_classes=["jd-download-svg"]))
+        exports = pn.Column(downloads, self.spec_text, self.snippet_text, self.header_text,
+                            sizing_mode="stretch_width")
+        tabs = pn.Tabs(("Frequency", frequency), ("Table", table), ("Time domain", time),
+                       ("Export", exports), sizing_mode="stretch_width")
+        return pn.Row(controls, tabs, sizing_mode="stretch_width")
+
+    def _table(self, name: str, fields: Sequence[tuple[str, str]]) -> DataTable:
+        cols = [TableColumn(field=key, title=title,
+                            formatter=StringFormatter() if key == "name"
+                            else NumberFormatter(format="0.[000000]"))
+                for key, title in fields]
+        return DataTable(source=self.sources[name], columns=cols, height=160,
+                         sizing_mode="stretch_width", index_position=None, name=f"table-{name}")
+
+    def _download(self, what: str) -> Any:
+        def content() -> io.BytesIO | io.StringIO:
+            r = self.realized
+            if r is None:
+                return io.StringIO("")
+            if what == "spec":
+                return io.StringIO(model.spec_json(r))
+            if what == "python":
+                return io.StringIO(model.python_snippet(r))
+            if what == "header":
+                return io.StringIO(model.c_header(r) or "")
+            return io.BytesIO(model.figure_bytes([r.filter, *self.overlays], what))
+
+        return content
+
+    # --- updates ---------------------------------------------------------------------------
+    def _show_error(self, field: str, message: str) -> None:
+        target = field if field in self.errors else "general"
+        for name, pane in self.errors.items():
+            if name == "signal":
+                continue
+            pane.object = message if name == target else ""
+            pane.visible = name == target
+
+    def refresh(self, **_: Any) -> None:
+        """Recompute the design from the state and redraw every frequency-domain view."""
+        try:
+            settings = self.state.settings()
+            r = model.realize(settings)
+            overlays = [*model.comparators(r), *model.saved_filters(self.state.saved)]
+            main = model.curves(r.filter)
+            over = [model.curves(f, main.f) for f in overlays]
+            rows = model.summary_rows([r.filter, *overlays])
+            fc = rows[0].cutoff_hz
+            columns, ranking = model.runners_up(r)
+        except (ValueError, TypeError) as exc:
+            field = getattr(exc, "field", None) or model.field_of_error(str(exc))
+            self._show_error(field, str(exc))
+            return
+        self._show_error("", "")
+        self.realized, self.overlays = r, overlays
+        taps = np.asarray(r.filter.taps, dtype=float)
+        with pn.io.hold():
+            s = self.sources
+            s["magnitude"].data = {"f": main.f, "y": _finite(main.magnitude_db),
+                                   "ideal": _finite(main.ideal_db)}
+            s["phase"].data = {"f": main.f, "y": _finite(main.phase_deg)}
+            s["group-delay"].data = {"f": main.f, "y": _finite(main.group_delay)}
+            s["amplitude"].data = {"f": main.f, "y": _finite(main.normalized_amplitude),
+                                   "ideal": np.ones(main.f.size)}
+            s["taps"].data = {"k": np.arange(taps.size), "h": taps,
+                              "t": (r.filter.lag_samples - np.arange(taps.size)) / r.filter.fs}
+            colors = [_COLORS[(i + 1) % 10] for i in range(len(over))]
+            labels = [c.label for c in over]
+            for key, attr in (("magnitude", "magnitude_db"), ("phase", "phase_deg"),
+                              ("group-delay", "group_delay"),
+                              ("amplitude", "normalized_amplitude")):
+                s[f"overlay-{key}"].data = {"xs": [c.f for c in over],
+                                            "ys": [_finite(getattr(c, attr)) for c in over],
+                                            "label": labels, "color": colors}
+            s["summary"].data = {key: [_cell(getattr(row, key)) for row in rows]
+                                 for key, _ in _TABLE_FIELDS}
+            self.cutoff_span.location = fc
+            self.runners_table.columns = [TableColumn(field=c, title=c) for c in columns]
+            s["runners-up"].data = {c: [_cell(row[i]) if not isinstance(row[i], str)
+                                        else row[i] for row in ranking]
+                                    for i, c in enumerate(columns)}
+            self.spec_text.value = model.spec_json(r)
+            self.snippet_text.value = model.python_snippet(r)
+            self.header_text.value = model.c_header(r) or "(C export not installed)"
+            kappa, mu, q, xi = r.params
+            xi_txt = f"{xi:.4g}" if isinstance(xi, float) else str(xi)
+            self.status.object = (f"**{r.filter.name}** — {r.filter.ntaps} taps, cutoff "
+                                  f"{fc:.6g} Hz, delay {r.filter.delay:.6g} s, κ={kappa:g} "
+                                  f"μ={mu:g} q={q} ξ={xi_txt}")
+        self.refresh_signal()
+
+    def _signal(self) -> Signal:
+        st = self.state
+        if st.signal == "csv":
+            if not st.csv:
+                raise ValueError("load a CSV file (one column x, or two columns t, x)")
+            return csv_signal(st.csv, float(st.fs))
+        return builtin_signal(st.signal, float(st.fs), int(st.order))
+
+    def refresh_signal(self, **_: Any) -> None:
+        """Recompute the time-domain tab (signal, estimate, truth) for the current design."""
+        r = self.realized
+        pane = self.errors["signal"]
+        if r is None:
+            return
+        try:
+            sig = self._signal()
+            est = estimate(r.filter, sig, self.state.edges)
+        except (ValueError, TypeError) as exc:
+            pane.object, pane.visible = str(exc), True
+            return
+        pane.object, pane.visible = "", False
+        with pn.io.hold():
+            self.sources["signal"].data = {"t": sig.t, "x": sig.x}
+            self.sources["estimate"].data = {"t": est.t, "y": _finite(est.y)}
+            truth = sig.truth if sig.truth is not None else np.array([])
+            self.sources["truth"].data = {"t": sig.t[:truth.size], "y": truth}
+            rmse = "" if est.rmse is None else f", RMSE against the truth {est.rmse:.4g}"
+            self.signal_status.object = (f"{sig.name}: {sig.t.size} samples at "
+                                         f"{sig.fs:g} Hz; delay {est.delay:.6g} s{rmse}")
+
+
+def app(state: DesignerState | None = None) -> Any:
+    """The designer as a Panel layout (servable, or displayed in Jupyter).
+
+    In a served page the state is kept in the URL query (share the address to share the
+    design). In Jupyter, run ``pn.extension()`` first.
+
+    Parameters
+    ----------
+    state : DesignerState, optional
+        Initial state (defaults: central, first derivative, 8 Hz at 100 Hz).
+
+    Returns
+    -------
+    panel.layout.Row
+    """
+    designer = Designer(state)
+    location = pn.state.location
+    if location is not None:
+        location.sync(designer.state, {p: p for p in URL_PARAMETERS})
+    return designer.layout
+
+
+def serve(port: int = 5006, *, show: bool = True, threaded: bool = False) -> Any:
+    """Serve the designer at ``http://127.0.0.1:port/jacobidiff`` with local resources.
+
+    Every JavaScript and CSS file comes from the installed Panel and Bokeh packages (no
+    CDN). With ``threaded=True`` the server runs in a thread and is returned (call
+    ``.stop()``); otherwise this blocks until interrupted.
+
+    Returns
+    -------
+    The Bokeh/Panel server (or its thread when ``threaded``).
+    """
+    return pn.serve({"jacobidiff": app}, port=port, address="127.0.0.1", show=show,
+                    threaded=threaded, title="jacobidiff designer",
+                    websocket_origin=[f"127.0.0.1:{port}", f"localhost:{port}"])
