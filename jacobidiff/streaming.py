@@ -142,6 +142,14 @@ class FIRStream:
     """
 
     __slots__ = ("_axis", "_fast", "_fir", "_n", "_pos", "_ring", "_rtaps", "_seen")
+    _axis: int
+    _fast: bool
+    _fir: FIRFilter
+    _n: int
+    _pos: int
+    _ring: NDArray[Any] | None
+    _rtaps: NDArray[Any]
+    _seen: int
 
     def __init__(self, fir: FIRFilter, axis: int = -1) -> None:
         if isinstance(axis, bool) or not isinstance(axis, numbers.Integral):
@@ -151,7 +159,7 @@ class FIRStream:
         self._n = fir.ntaps
         self._rtaps = np.ascontiguousarray(fir.taps[::-1])  # oldest sample first
         # doubled ring (channels..., 2 ntaps), time last; allocated by the first push
-        self._ring: NDArray[Any] | None = None
+        self._ring = None
         self._pos = 0      # slot of the oldest sample of the window (next write slot)
         self._seen = 0
         self._fast = False  # the ring is real and single-channel: scalars take the fast path
@@ -197,7 +205,7 @@ class FIRStream:
         """
         if isinstance(chunk, float) and self._fast:
             # fast path: a real number into a real single-channel stream
-            ring: NDArray[Any] = self._ring  # type: ignore[assignment]  # set when _fast
+            ring: NDArray[Any] = self._ring  # set when _fast
             if chunk - chunk != 0.0:
                 raise ValueError(f"chunk must be finite, got {chunk!r}")
             n = self._n
@@ -212,7 +220,7 @@ class FIRStream:
             if self._seen < n:
                 return _NAN
             return self._rtaps.dot(ring[i:i + n])
-        if np.ndim(chunk) == 0:  # type: ignore[arg-type]
+        if np.ndim(chunk) == 0:
             return self._push_scalar(chunk)
         return self._push_chunk(chunk)
 
