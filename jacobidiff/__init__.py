@@ -8,6 +8,7 @@ Conventions used throughout (see the documentation's *Concepts* page):
   ``mu`` the oldest (past) end.
 """
 
+from . import chunked as chunked  # registers dask arrays for Filter.apply
 from .bounds import ContinuousBounds, ErrorBounds, continuous_bounds, error_bounds
 from .comparators import ButterworthDifference, FIRDifference, SavitzkyGolay
 from .continuous import continuous_response
@@ -16,10 +17,12 @@ from .designs import CausalJacobi, CentralJacobi, optimal_xi
 from .filters import Filter, FIRFilter, TrimmedEstimate
 from .frequency import FrequencyResponse
 from .plotting import bode_plot
+from .streambank import AlignedEstimates, StreamBank
 from .streaming import FIRStream
 from .tuning import Design, design, match_cutoff
 
 __all__ = [
+    "AlignedEstimates",
     "ButterworthDifference",
     "CausalJacobi",
     "CentralJacobi",
@@ -32,6 +35,7 @@ __all__ = [
     "Filter",
     "FrequencyResponse",
     "SavitzkyGolay",
+    "StreamBank",
     "TrimmedEstimate",
     "bode_plot",
     "continuous_bounds",
