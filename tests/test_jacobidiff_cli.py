@@ -21,14 +21,10 @@ from hypothesis import strategies as st
 from scipy import signal
 
 from jacobidiff import ButterworthDifference, CentralJacobi, FIRFilter, SavitzkyGolay, design
-from jacobidiff.cli import (
-    CLIError,
-    filter_metrics,
-    main,
-    noise_l2_parseval,
-    parse_filter_spec,
-    stopband_max_db,
-)
+from jacobidiff.cli import main
+from jacobidiff.metrics import filter_metrics, noise_l2_parseval, stopband_max_db
+from jacobidiff.specs import SpecError as CLIError
+from jacobidiff.specs import parse_filter_spec
 
 REPO = Path(__file__).resolve().parents[1]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -222,7 +218,7 @@ def test_parseval_noise_gain_is_independent_of_taps() -> None:
 
 
 def test_impulse_noise_l1_against_scipy_and_taps() -> None:
-    from jacobidiff.cli import noise_l1_impulse
+    from jacobidiff.metrics import noise_l1_impulse
 
     fir = SavitzkyGolay(2, 15, 4).realize(50.0)
     assert noise_l1_impulse(fir) == pytest.approx(np.sum(np.abs(fir.taps)), rel=1e-12)
@@ -261,10 +257,13 @@ def test_stopband_level_against_direct_dft() -> None:
 def test_docstring_examples() -> None:
     import doctest
 
-    import jacobidiff.cli
+    import jacobidiff.metrics
+    import jacobidiff.specs
 
-    result = doctest.testmod(jacobidiff.cli, optionflags=doctest.ELLIPSIS)
-    assert result.failed == 0 and result.attempted >= 4
+    results = [doctest.testmod(m, optionflags=doctest.ELLIPSIS)
+               for m in (jacobidiff.specs, jacobidiff.metrics)]
+    assert sum(r.failed for r in results) == 0
+    assert sum(r.attempted for r in results) >= 4
 
 
 # --------------------------------------------------------------------------------------
