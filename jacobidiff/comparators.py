@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validation as check
+from ._extensions import array_adapter
 from .filters import EDGE_MODES, Edges, Filter, FIRFilter, TrimmedEstimate
 
 
@@ -146,6 +147,9 @@ class ZeroPhaseButterworth(_ButterBase):
         from scipy import signal
 
         check.choice("edges", edges, EDGE_MODES)
+        adapter = array_adapter(x)
+        if adapter is not None:  # dask: exact with the time axis in one chunk
+            return adapter.apply(self, x, axis, edges)
         n = self.order
         arr = check.signal("x", x, axis=axis, min_length=max(2 * n + 1, 2))
         y = np.moveaxis(signal.sosfiltfilt(self.sos, arr, axis=axis), axis, -1)
@@ -216,6 +220,9 @@ class CausalButterworth(_ButterBase):
             raise ValueError("edges='shrink' is not available for a causal Butterworth "
                              "comparator (an IIR filter has no boundary kernels); use 'nan' "
                              "or 'trim'")
+        adapter = array_adapter(x)
+        if adapter is not None:  # dask: exact with the time axis in one chunk
+            return adapter.apply(self, x, axis, edges)
         arr = check.signal("x", x, axis=axis)
         y = signal.sosfilt(self.sos, arr, axis=axis)
         y = np.moveaxis(signal.lfilter(self._diff_taps(), [1.0], y, axis=axis), axis, -1)
