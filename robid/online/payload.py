@@ -134,7 +134,7 @@ def identify_payload(data: SimulationData, robot: SerialChain, X_known: ArrayLik
     from ..models.idim import idim_system
     from ..models.mf_power import mf_power_system
     from ..models.processing import FilterSet
-    from ..reproduce import source_bank
+    from ..studies.ingredients import source_bank
 
     fs = data.fs
     f = [ButterworthDifference(k, 4, q_cutoff, zero_phase=True).realize(fs) for k in (0, 1, 2)]

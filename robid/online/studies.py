@@ -1,7 +1,9 @@
-"""Reproduction studies of the online chapters, as :class:`robid.reproduce.Study` objects.
+"""Reproduction studies of the online chapters, as :class:`robid.study.Study` objects.
 
 ``ONLINE_STUDIES`` maps a name to a study (``run(quick) -> dict``, ``render(dict) ->
-str``); the CLI registry imports it. Set-ups (ours where the source is silent, stated in
+str``); each registers in :mod:`robid.study` (collected by :mod:`robid.reproduce`). The
+noisy ones (``payload-4r``, ``didim``) also run one task per noise seed through
+:mod:`robid.montecarlo`. Set-ups (ours where the source is silent, stated in
 every result under ``"setup"``):
 
 * ``online-iterative`` (§3.4): 2R, true ``X`` of SPEC errata (b), 1 kHz, computed-torque
@@ -36,12 +38,16 @@ every result under ``"setup"``):
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import lru_cache, partial
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
+from ..montecarlo import Trials
 from ..robots import TwoR
-from ..study import Study
+from ..study import SeededRuns, Study, register
 from ..trajectories import QuinticViaPoints
 from .loop import ClosedLoopRun, noise_std_for_snr, pid_gains, run_closed_loop
 from .simplified import AdaptiveController, SimplifiedModelEstimator, true_simplified_terms
@@ -354,8 +360,8 @@ def _render_simplified(res: dict[str, Any]) -> str:
 def didim_experiment(quick: bool, seed: int = 5) -> dict[str, Any]:
     """DIDIM and IDIM-OLS on one noisy closed-loop experiment."""
     from ..identify import identify
-    from ..reproduce import butterworth_filters
     from ..simulate import ComputedTorquePID, simulate
+    from ..studies.ingredients import butterworth_filters
     from .didim import identify_didim
 
     robot = TwoR()
@@ -385,6 +391,51 @@ def _didim(quick: bool) -> dict[str, Any]:
     return didim_experiment(quick)
 
 
+@dataclass(frozen=True)
+class _DidimContext:
+    data: Any
+    traj: Any
+
+
+def _didim_setup(quick: bool) -> _DidimContext:
+    from ..simulate import simulate
+
+    robot = TwoR()
+    dur = 20.0 if quick else 49.99
+    traj = QuinticViaPoints.random(12 if quick else 30, 2, duration=dur, seed=0)
+    return _DidimContext(simulate(robot, robot.reference_parameters, traj, fs=100.0,
+                                  controller=_didim_controller()), traj)
+
+
+def _didim_controller() -> Any:
+    from ..simulate import ComputedTorquePID
+
+    robot = TwoR()
+    kp, kd, ki = pid_gains([10.0, 10.0])
+    Xc = 0.8 * robot.reference_parameters
+    return ComputedTorquePID(robot, Xc, kp, kd, ki)  # type: ignore[arg-type]
+
+
+def didim_trial(ctx: _DidimContext, seed: np.random.SeedSequence) -> NDArray[np.float64]:
+    """One noise seed of the DIDIM study: ``[[DIDIM estimates], [IDIM-OLS estimates]]``."""
+    from ..identify import identify
+    from ..studies.ingredients import butterworth_filters
+    from .didim import identify_didim
+
+    robot = TwoR()
+    X = robot.reference_parameters
+    noisy = ctx.data.with_noise(30.0, seed=np.random.default_rng(seed))
+    res = identify_didim(robot, noisy.tau, ctx.traj, 100.0, _didim_controller, 0.5 * X)
+    idim = identify(noisy, robot, "idim", filters=butterworth_filters(), trim=2.0)
+    return np.array([res.estimates, idim.estimates])
+
+
+def _didim_trials(quick: bool) -> Trials:
+    X = TwoR().reference_parameters
+    return Trials("didim", ("DIDIM", "IDIM-OLS"), PARAMS, tuple(float(v) for v in X),
+                  partial(_didim_setup, quick), didim_trial)
+
+
 def _render_didim(res: dict[str, Any]) -> str:
     lines = [f"didim: 2R, 30 dB, {res['iterations']} Gauss-Newton steps ({res['reason']})"
              + (" (quick)" if res["quick"] else ""),
@@ -401,31 +452,75 @@ def _render_didim(res: dict[str, Any]) -> str:
 # §2.3.3 payload on the 4R
 
 
-def _payload(quick: bool) -> dict[str, Any]:
-    from .payload import PAYLOAD_DELTA, SOURCE_2_5, identify_payload, payload_experiment
+PAYLOAD_NAMES: tuple[str, ...] = tuple(f"d{p}" for p in ("XX", "XY", "XZ", "YY", "YZ", "ZZ",
+                                                          "MX", "MY", "MZ", "M"))
+#: (label, q cutoff Hz, tau cutoff Hz) of the payload filters; models x filters = groups.
+PAYLOAD_FILTERS: tuple[tuple[str, float, float], ...] = (
+    ("source filters (q 2.5 Hz, tau 10 Hz)", 2.5, 10.0),
+    ("matched filters (q and tau 10 Hz)", 10.0, 10.0))
+PAYLOAD_MODELS: tuple[tuple[str, str], ...] = (("mf-power", "MF + power"), ("idim", "IDIM-OLS"))
 
-    dur = 4.0 if quick else 10.0
-    robot, X, clean = payload_experiment(dur, snr_db=None)
-    names = [f"d{p}" for p in ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M")]
-    seeds = (0,) if quick else (0, 1, 2, 3)
+
+@dataclass(frozen=True)
+class _PayloadContext:
+    robot: Any
+    X: NDArray[np.float64]
+    clean: Any
+
+
+@lru_cache(maxsize=2)
+def _payload_setup(quick: bool) -> _PayloadContext:
+    from .payload import payload_experiment
+
+    robot, X, clean = payload_experiment(4.0 if quick else 10.0, snr_db=None)
+    return _PayloadContext(robot, X, clean)
+
+
+def payload_trial(ctx: _PayloadContext, seed: np.random.SeedSequence) -> NDArray[np.float64]:
+    """One noise seed of the payload study: ``Delta X`` per filter x model case (the same
+    noise realisation for every case)."""
+    from .payload import identify_payload
+
+    out = []
+    for _, qc, tc in PAYLOAD_FILTERS:
+        for model, _ in PAYLOAD_MODELS:
+            noisy = ctx.clean.with_noise(30.0, seed=seed)
+            out.append(identify_payload(noisy, ctx.robot, ctx.X, model, q_cutoff=qc,
+                                        tau_cutoff=tc).estimates)
+    return np.array(out)
+
+
+def _payload_trials(quick: bool) -> Trials:
+    from .payload import PAYLOAD_DELTA
+
+    groups = tuple(f"{row}, {label}" for label, _, _ in PAYLOAD_FILTERS
+                   for _, row in PAYLOAD_MODELS)
+    return Trials("payload-4r", groups, PAYLOAD_NAMES, tuple(float(v) for v in PAYLOAD_DELTA),
+                  partial(_payload_setup, quick), payload_trial)
+
+
+def _payload_seeds(quick: bool) -> list[np.random.SeedSequence]:
+    return [np.random.SeedSequence(s) for s in ((0,) if quick else (0, 1, 2, 3))]
+
+
+def _payload(trials: Trials, samples: NDArray[np.float64], quick: bool) -> dict[str, Any]:
+    from .payload import PAYLOAD_DELTA, SOURCE_2_5
+
+    ctx = _payload_setup(quick)
     cases: dict[str, Any] = {}
-    for label, qc, tc in (("source filters (q 2.5 Hz, tau 10 Hz)", 2.5, 10.0),
-                          ("matched filters (q and tau 10 Hz)", 10.0, 10.0)):
-        for model, row in (("mf-power", "MF + power"), ("idim", "IDIM-OLS")):
-            est = np.array([identify_payload(clean.with_noise(30.0, seed=sd), robot, X, model,
-                                             q_cutoff=qc, tau_cutoff=tc).estimates
-                            for sd in seeds])
-            mean = est.mean(axis=0)
-            cases[f"{row}, {label}"] = {
-                "estimate_mean": [float(v) for v in mean],
-                "max_abs_error": float(np.max(np.abs(mean - PAYLOAD_DELTA))),
-                "spread_std": [float(v) for v in est.std(axis=0)]}
+    for g, group in enumerate(trials.groups):
+        est = samples[:, g, :]
+        mean = est.mean(axis=0)
+        cases[group] = {"estimate_mean": [float(v) for v in mean],
+                        "max_abs_error": float(np.max(np.abs(mean - PAYLOAD_DELTA))),
+                        "spread_std": [float(v) for v in est.std(axis=0)]}
     src = {k: {"estimate": v, "max_abs_error": float(np.max(np.abs(np.array(v)
                                                                        - PAYLOAD_DELTA)))}
            for k, v in SOURCE_2_5.items()}
-    return {"parameters": names, "true": [float(v) for v in PAYLOAD_DELTA], "cases": cases,
-            "source": src, "window_s": dur, "noise_seeds": len(seeds), "snr_db": 30.0,
-            "max_tracking_error": float(np.max(np.abs(clean.q_ref - clean.q)))}
+    return {"parameters": list(PAYLOAD_NAMES), "true": [float(v) for v in PAYLOAD_DELTA],
+            "cases": cases, "source": src, "window_s": 4.0 if quick else 10.0,
+            "noise_seeds": int(samples.shape[0]), "snr_db": 30.0,
+            "max_tracking_error": float(np.max(np.abs(ctx.clean.q_ref - ctx.clean.q)))}
 
 
 def _render_payload(res: dict[str, Any]) -> str:
@@ -442,18 +537,16 @@ def _render_payload(res: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-ONLINE_STUDIES: dict[str, Study] = {
-    "payload-4r": Study("payload-4r", "payload of the 4R (Table 2.4) by MF + power and "
-                        "IDIM-OLS with known robot parameters, 30 dB (Table 2.5)", _payload,
-                        _render_payload),
-    "online-iterative": Study("online-iterative", "IDIM with iterative learning and "
-                              "computed-torque PID, causal Jacobi (§3.4)", _iterative,
-                              _render_iterative),
-    "online-simplified": Study("online-simplified", "simplified-model real-time estimator "
-                               "and adaptive control (chapter 5)", _simplified,
-                               _render_simplified),
-    "didim": Study("didim", "DIDIM closed-loop output error vs IDIM-OLS, 30 dB (§1.4)",
-                   _didim, _render_didim),
-}
+ONLINE_STUDIES: dict[str, Study] = {s.name: register(s) for s in (
+    Study("payload-4r", "payload of the 4R (Table 2.4) by MF + power and IDIM-OLS with known "
+          "robot parameters, 30 dB (Table 2.5)", None, _render_payload,
+          SeededRuns(_payload_trials, _payload_seeds, _payload)),
+    Study("online-iterative", "IDIM with iterative learning and computed-torque PID, causal "
+          "Jacobi (§3.4)", _iterative, _render_iterative),
+    Study("online-simplified", "simplified-model real-time estimator and adaptive control "
+          "(chapter 5)", _simplified, _render_simplified),
+    Study("didim", "DIDIM closed-loop output error vs IDIM-OLS, 30 dB (§1.4)", _didim,
+          _render_didim, SeededRuns(_didim_trials, lambda quick: [np.random.SeedSequence(5)])),
+)}
 
-__all__ = ["ONLINE_STUDIES"]
+__all__ = ["ONLINE_STUDIES", "didim_trial", "payload_trial"]
