@@ -1,4 +1,8 @@
-"""Argument checks that raise errors naming the parameter, the value and the valid range."""
+"""Argument checks that raise errors naming the parameter, the value and the valid range.
+
+The documented domain of the package lives here, so every public entry states and checks
+the same limits (see the constants below). Every check runs before any large allocation.
+"""
 
 from __future__ import annotations
 
@@ -9,6 +13,18 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+#: Largest weight exponent ``kappa``, ``mu`` (domain ``(-1, MAX_EXPONENT]``).
+MAX_EXPONENT = 1000.0
+#: Largest truncation order ``q`` of a Jacobi differentiator.
+MAX_Q = 50
+#: Largest derivative order of a differentiator.
+MAX_ORDER = 20
+#: Default largest tap count (window length ``N + 1``); a ``max_taps=`` parameter lifts it.
+MAX_TAPS = 10**7
+#: Largest ``|log10|`` of a scale factor such as ``fs**order`` or ``T**p``: far enough
+#: inside the float64 range (1e±308) that the kernel's own constants still fit.
+MAX_LOG10_SCALE = 150.0
 
 
 def real(name: str, value: Any, *, low: float | None = None, high: float | None = None,
@@ -79,16 +95,56 @@ def signal(name: str, x: Any, *, axis: int, min_length: int = 1) -> NDArray[np.f
     return arr
 
 
-def whole_intervals(name: str, seconds: float, fs: float, *, tol: float = 1e-9) -> int:
+def whole_intervals(name: str, seconds: float, fs: float, *, tol: float = 1e-9,
+                    max_taps: int | None = None) -> int:
     """``seconds * fs`` as a whole number ``N >= 1`` of sampling intervals, or raise.
 
     The product must be within ``tol`` (relative) of an integer: a window or interval that
-    does not fall on the sample grid is rejected rather than silently rounded.
+    does not fall on the sample grid is rejected rather than silently rounded. With
+    ``max_taps``, ``N + 1`` must not exceed it (checked before anything is allocated).
     """
     ratio = seconds * fs
+    if not math.isfinite(ratio) or (max_taps is not None and ratio > max_taps - 0.5):
+        limit = "float64 holds" if max_taps is None else f"max_taps={max_taps} taps allow"
+        raise ValueError(
+            f"{name}={seconds!r} s at fs={fs!r} Hz is {name}*fs = {ratio!r} sampling intervals, "
+            f"more than {limit}; shorten {name}, lower fs or raise max_taps")
     count = round(ratio)
     if count < 1 or abs(ratio - count) > tol * max(ratio, 1.0):
         raise ValueError(
             f"{name}={seconds!r} s is not a whole number of sampling periods at fs={fs!r} Hz "
             f"({name}*fs = {ratio!r}); choose {name} = N/fs with integer N >= 1")
     return int(count)
+
+
+def exponent(name: str, value: Any) -> float:
+    """A weight exponent (``kappa``, ``mu``) in ``(-1, MAX_EXPONENT]``, or raise."""
+    return real(name, value, low=-1.0, high=MAX_EXPONENT, low_open=True)
+
+
+def tap_limit(value: Any) -> int:
+    """The ``max_taps`` parameter itself: an integer ``>= 2``."""
+    return integer("max_taps", value, low=2)
+
+
+def interval_count(name: str, value: Any, *, max_taps: int = MAX_TAPS) -> int:
+    """A window length ``N`` in sampling intervals, ``1 <= N <= max_taps - 1``, or raise."""
+    n = integer(name, value, low=1)
+    if n > max_taps - 1:
+        raise ValueError(f"{name}={n} sampling intervals gives {n + 1} taps, more than "
+                         f"max_taps={max_taps}; pass a larger max_taps to lift the limit")
+    return n
+
+
+def scale_exponent(what: str, base_name: str, base: float, power: float) -> None:
+    """Raise unless ``base**power`` (``base > 0``) stays within ``10**±MAX_LOG10_SCALE``.
+
+    ``what`` names the quantity (e.g. ``"the taps scale as fs**order"``) for the message.
+    """
+    magnitude = abs(power * math.log10(base))
+    if magnitude > MAX_LOG10_SCALE:
+        raise ValueError(
+            f"{base_name}={base!r} with exponent {power:g}: {what} = "
+            f"1e{power * math.log10(base):+.0f}, outside the supported range "
+            f"1e±{MAX_LOG10_SCALE:g} (need |{power:g} * log10({base_name})| <= "
+            f"{MAX_LOG10_SCALE:g}); rescale the time unit")

@@ -8,7 +8,7 @@ differentiator, ``kappa`` weights the future end and ``mu`` the past end.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Literal
 
@@ -50,12 +50,12 @@ def optimal_xi(order: int, kappa: float, mu: float, q: int) -> float:
     return float(shifted_jacobi_roots(q + 1, mu + order, kappa + order)[0])
 
 
-def _window_intervals(T: float | None, N: int | None, fs: float) -> int:
+def _window_intervals(T: float | None, N: int | None, fs: float, max_taps: int) -> int:
     if N is not None:
         return N
     assert T is not None
     try:
-        return check.whole_intervals("T", T, fs, tol=GRID_TOL)
+        return check.whole_intervals("T", T, fs, tol=GRID_TOL, max_taps=max_taps)
     except ValueError as exc:
         raise ValueError(f"{exc}, or pass N") from None
 
@@ -68,19 +68,23 @@ class _JacobiBase:
     q: int
     T: float | None = None
     N: int | None = None
+    max_taps: int = field(default=check.MAX_TAPS, kw_only=True, compare=False, repr=False)
 
     def _validate_common(self) -> None:
-        object.__setattr__(self, "order", check.integer("order", self.order, low=0))
-        object.__setattr__(self, "kappa", check.real("kappa", self.kappa, low=-1.0, low_open=True))
-        object.__setattr__(self, "mu", check.real("mu", self.mu, low=-1.0, low_open=True))
-        object.__setattr__(self, "q", check.integer("q", self.q, low=0))
+        object.__setattr__(self, "order",
+                           check.integer("order", self.order, low=0, high=check.MAX_ORDER))
+        object.__setattr__(self, "kappa", check.exponent("kappa", self.kappa))
+        object.__setattr__(self, "mu", check.exponent("mu", self.mu))
+        object.__setattr__(self, "q", check.integer("q", self.q, low=0, high=check.MAX_Q))
+        object.__setattr__(self, "max_taps", check.tap_limit(self.max_taps))
         if (self.T is None) == (self.N is None):
             raise ValueError(f"give exactly one of T (seconds) and N (sampling intervals); "
                              f"got T={self.T!r}, N={self.N!r}")
         if self.T is not None:
             object.__setattr__(self, "T", check.real("T", self.T, low=0.0, low_open=True))
         else:
-            object.__setattr__(self, "N", check.integer("N", self.N, low=1))
+            object.__setattr__(self, "N",
+                               check.interval_count("N", self.N, max_taps=self.max_taps))
 
     # --- continuous kernel -----------------------------------------------------------
     @property
@@ -120,7 +124,8 @@ class _JacobiBase:
 
     def n_intervals(self, fs: float) -> int:
         """Window length in sampling intervals at ``fs`` (``T * fs``, checked to be whole)."""
-        return _window_intervals(self.T, self.N, fs)
+        fs = check.real("fs", fs, low=0.0, low_open=True)
+        return _window_intervals(self.T, self.N, fs, self.max_taps)
 
     def window(self, fs: float) -> float:
         """Window length ``T`` in seconds at ``fs``."""
@@ -130,6 +135,7 @@ class _JacobiBase:
     def _realize(self, fs: float, rule: str, lead: int, label: str) -> FIRFilter:
         fs = check.real("fs", fs, low=0.0, low_open=True)
         rule = check.choice("rule", rule, RULES)
+        check.scale_exponent("the taps scale as fs**order", "fs", fs, self.order)
         n_int = self.n_intervals(fs)
         degree = self.exactness_degree
         ntaps = n_int if rule == "midpoint" else n_int + 1
@@ -179,21 +185,32 @@ class CausalJacobi(_JacobiBase):
     Parameters
     ----------
     order : int
-        Derivative order ``n >= 0``.
+        Derivative order ``n``, ``0 <= n <= 20``.
     kappa, mu : float
-        Weight exponents, ``> -1``. ``kappa`` weights the newest end of the window,
-        ``mu`` the oldest end.
+        Weight exponents in ``(-1, 1000]``. ``kappa`` weights the newest end of the
+        window, ``mu`` the oldest end.
     q : int
-        Truncation order ``q >= 0`` of the Jacobi expansion; the estimator is exact on
-        polynomials of degree ``n + q`` (``n + q + 1`` at the optimal ``xi``).
+        Truncation order ``0 <= q <= 50`` of the Jacobi expansion; the estimator is exact
+        on polynomials of degree ``n + q`` (``n + q + 1`` at the optimal ``xi``).
     T : float, optional
-        Window length in seconds (a whole number of sampling periods at realization).
+        Window length in seconds, finite and ``> 0`` (a whole number of sampling periods
+        at realization).
     N : int, optional
-        Window length in sampling intervals (instead of ``T``).
+        Window length in sampling intervals (instead of ``T``), ``1 <= N < max_taps``.
     xi : "optimal" or float in [0, 1], default "optimal"
         Delay ratio: the estimate refers to ``t - T xi``. ``"optimal"`` is the smallest
         root of ``P_(q+1)^(mu+n, kappa+n)`` (see :func:`optimal_xi`); ``0`` is delay-free
         and noisier.
+    max_taps : int, keyword-only, default 10**7
+        Largest number of taps ``N + 1`` the design may realize (checked for ``N`` here
+        and for ``T * fs`` at realization, before anything is allocated).
+
+    Raises
+    ------
+    ValueError
+        Outside the domain above, naming the parameter, its value and the limit; at
+        realization also when ``T * fs`` is not whole or too large, or when the taps'
+        scale ``fs**order`` leaves ``1e±150`` (rescale the time unit).
 
     Examples
     --------
@@ -238,7 +255,8 @@ class CausalJacobi(_JacobiBase):
         Parameters
         ----------
         fs : float
-            Sampling rate in Hz.
+            Sampling rate in Hz, finite and ``> 0``, with ``|order * log10(fs)| <= 150``;
+            ``T * fs`` must be a whole number below ``max_taps``.
         rule : {"trapezoidal", "midpoint", "simpson", "product", "exact"}
             ``"trapezoidal"`` (source's choice), ``"simpson"`` (even N), ``"midpoint"``
             (N taps, delay reduced by half a sample), ``"product"`` (exact integration of
@@ -270,9 +288,10 @@ class CentralJacobi(_JacobiBase):
 
     Parameters
     ----------
-    order, kappa, mu, q, T, N
-        As for :class:`CausalJacobi`; the window (``T`` or ``N`` intervals) must hold an
-        even number of sampling intervals so that ``t`` is a sample.
+    order, kappa, mu, q, T, N, max_taps
+        As for :class:`CausalJacobi` (same domain); the window (``T`` or ``N``
+        intervals) must hold an even number of sampling intervals so that ``t`` is a
+        sample.
 
     Examples
     --------

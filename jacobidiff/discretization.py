@@ -7,6 +7,7 @@ sample. A kernel is described by :class:`KernelSpec`: the weight exponents
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
@@ -41,11 +42,7 @@ class KernelSpec:
     def __call__(self, tau: ArrayLike) -> NDArray[np.float64]:
         """Kernel values ``Q(tau)``."""
         t = np.asarray(tau, dtype=float)
-        lw = log_weight(t, self.mu, self.kappa)
-        vals = self.poly_terms(t)  # shape (terms,) + t.shape
-        with np.errstate(over="ignore", invalid="ignore"):
-            expo = np.exp(self.log_scale.reshape((-1,) + (1,) * t.ndim) + lw)
-            return np.asarray(np.sum(expo * vals, axis=0))
+        return _log_combined(self, t, log_weight(t, self.mu, self.kappa))
 
 
 def tap_positions(n_intervals: int, rule: str) -> NDArray[np.float64]:
@@ -74,6 +71,7 @@ def fit_weights(positions: NDArray[np.float64], half_width: float, mu: float,
     return np.asarray(np.maximum(np.exp(lw - lw.max()), WEIGHT_FLOOR))
 
 
+@functools.lru_cache(maxsize=4096)
 def _log_end_mean(a: float, b: float, hw: float) -> float:
     """``log((1/hw) integral_0^hw u^a (1 - u)^b du)`` without under- or overflow.
 
@@ -201,7 +199,8 @@ def product_integration_taps(kernel: KernelSpec, n_intervals: int) -> NDArray[np
     if n == 1:
         x, wq = special.roots_jacobi(m, kernel.mu, kernel.kappa)
         tau = (x + 1) / 2
-        poly = _poly_only(kernel, tau) * wq / 2 ** (kernel.mu + kernel.kappa + 1)
+        poly = _log_combined(kernel, tau,
+                             np.log(wq) - (kernel.mu + kernel.kappa + 1) * np.log(2.0))
         h[0], h[1] = np.sum(poly * (1 - tau)), np.sum(poly * tau)
         return h
     # interior cells [j, j+1]/N, j = 1 .. N-2, Gauss–Legendre
@@ -217,22 +216,36 @@ def product_integration_taps(kernel: KernelSpec, n_intervals: int) -> NDArray[np
     xj, wj = special.roots_jacobi(m, 0.0, kernel.kappa)
     uj = (xj + 1) / 2
     tau = uj / n
-    smooth = _poly_only(kernel, tau) * (1 - tau) ** kernel.mu
-    vals = smooth * wj / 2 ** (kernel.kappa + 1) * n ** (-kernel.kappa - 1)
+    vals = _log_combined(kernel, tau, kernel.mu * np.log1p(-tau) + np.log(wj)
+                         - (kernel.kappa + 1) * np.log(2.0 * n))
     h[0] += np.sum(vals * (1 - uj))
     h[1] += np.sum(vals * uj)
     # last cell [(N-1)/N, 1]: weight (1 - tau)^mu
     xj, wj = special.roots_jacobi(m, kernel.mu, 0.0)
     uj = (xj + 1) / 2
     tau = (n - 1 + uj) / n
-    smooth = _poly_only(kernel, tau) * tau ** kernel.kappa
-    vals = smooth * wj / 2 ** (kernel.mu + 1) * n ** (-kernel.mu - 1)
+    vals = _log_combined(kernel, tau, kernel.kappa * np.log(tau) + np.log(wj)
+                         - (kernel.mu + 1) * np.log(2.0 * n))
     h[n - 1] += np.sum(vals * (1 - uj))
     h[n] += np.sum(vals * uj)
     return h
 
 
-def _poly_only(kernel: KernelSpec, tau: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``p(tau)`` with the constants, without the weight (only for moderate exponents)."""
-    vals = kernel.poly_terms(tau)
-    return np.asarray(np.sum(np.exp(kernel.log_scale)[:, None] * vals, axis=0))
+def _log_combined(kernel: KernelSpec, tau: NDArray[np.float64],
+                  log_factor: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``sum_i exp(log_scale[i] + log_factor) * values[i]``, every magnitude in log space.
+
+    The constants (up to ``e^1400`` for exponents near 1000) and the weights (down to
+    ``e^-1400``) only meet inside one ``exp``, so no intermediate over- or underflows.
+    ``log_factor = +inf`` (a singular weight at an end) gives ``±inf`` where the
+    polynomial term is non-zero.
+    """
+    vals = kernel.poly_terms(tau)  # shape (terms,) + tau.shape
+    expo = kernel.log_scale.reshape((-1,) + (1,) * tau.ndim) + log_factor
+    peak = float(np.max(np.abs(vals), initial=0.0))
+    if np.max(expo, initial=-np.inf) + np.log(max(peak, 1e-300)) < 700.0:
+        return np.asarray(np.sum(np.exp(expo) * vals, axis=0))  # nothing can overflow
+    nonzero = vals != 0.0
+    log_mag = np.log(np.abs(np.where(nonzero, vals, 1.0)))
+    expo = expo + log_mag
+    return np.asarray(np.sum(np.sign(vals) * np.exp(np.where(nonzero, expo, -np.inf)), axis=0))

@@ -91,7 +91,13 @@ def log_kernel_constant(n: int, i: int, mu: float, kappa: float) -> float:
 
     ``C_i = (mu+kappa+2n+2i+1) Gamma(kappa+mu+2n+i+1) Gamma(n+i+1)
     / (Gamma(kappa+n+i+1) Gamma(mu+n+i+1))``.
+
+    For ``i = 0`` the first two factors are merged into ``Gamma(kappa+mu+2n+2)``: with
+    ``n = 0`` and ``kappa + mu < -1`` each of them is negative, their product is not.
     """
+    if i == 0:
+        return float(special.gammaln(kappa + mu + 2 * n + 2) + special.gammaln(n + 1)
+                     - special.gammaln(kappa + n + 1) - special.gammaln(mu + n + 1))
     return float(np.log(mu + kappa + 2 * n + 2 * i + 1)
                  + special.gammaln(kappa + mu + 2 * n + i + 1) + special.gammaln(n + i + 1)
                  - special.gammaln(kappa + n + i + 1) - special.gammaln(mu + n + i + 1))
