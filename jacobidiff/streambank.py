@@ -269,8 +269,8 @@ class StreamBank:
         """
         x = sample
         if not (self._vector and type(x) is np.ndarray and x.dtype is _F64
-                and x.shape == self._shape and math.isfinite(x.dot(x))):
-            x = self._sample(sample)  # the full check (a huge finite x also lands here)
+                and x.shape == self._shape and np.isfinite(x).all()):
+            x = self._sample(sample)  # converts, or raises naming the problem
         n = self._length
         s = self._slot
         ring = self._ring

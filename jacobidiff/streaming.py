@@ -31,6 +31,7 @@ _DIRECT_MAX_WORK = 32_768
 _LOOP_MAX_SAMPLES = 8
 
 _NAN = float("nan")
+_INF = float("inf")
 
 
 class DoubledRing:
@@ -206,7 +207,7 @@ class FIRStream:
         if isinstance(chunk, float) and self._fast:
             # fast path: a real number into a real single-channel stream
             ring: NDArray[Any] = self._ring  # set when _fast
-            if chunk - chunk != 0.0:
+            if not -_INF < chunk < _INF:  # NaN fails both comparisons
                 raise ValueError(f"chunk must be finite, got {chunk!r}")
             n = self._n
             i = self._pos
