@@ -9,6 +9,8 @@ Conventions used throughout (see the documentation's *Concepts* page):
 """
 
 from . import chunked as chunked  # registers dask arrays for Filter.apply
+from . import export as export  # registers FIRFilter.export
+from . import fixedpoint as fixedpoint  # registers FIRFilter.quantize
 from .bounds import ContinuousBounds, ErrorBounds, continuous_bounds, error_bounds
 from .comparators import ButterworthDifference, FIRDifference, SavitzkyGolay
 from .continuous import continuous_response
