@@ -21,6 +21,7 @@ if TYPE_CHECKING:
 
     from .filters import Filter
     from .frequency import FrequencyResponse
+    from .pareto import ParetoFront
 
 UNITS: tuple[str, ...] = ("Hz", "rad/s")
 MAGNITUDES: tuple[str, ...] = ("dB", "normalized", "linear")
@@ -178,3 +179,64 @@ def bode_plot(items: Sequence[Filter | FrequencyResponse] | Filter | FrequencyRe
 
 
 register_filter_extension("response_plot", bode_plot)
+
+
+def pareto_plot(front: ParetoFront, ax: Any = None) -> tuple[Figure, Any]:
+    """Draw a :class:`~jacobidiff.pareto.ParetoFront`: noise gain against window length.
+
+    Every candidate is a grey dot; the non-dominated ones are coloured by their stopband
+    attenuation (dB) and labelled ``kappa/mu, q``. For causal fronts the marker size grows
+    with the delay.
+
+    Parameters
+    ----------
+    front : ParetoFront
+        Result of :func:`jacobidiff.pareto`.
+    ax : Axes, optional
+        Draw into this axes (default: a new figure).
+
+    Returns
+    -------
+    (Figure, Axes)
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from jacobidiff import pareto
+    >>> from jacobidiff.plotting import pareto_plot
+    >>> fig, ax = pareto_plot(pareto(1, 20.0, 1000.0, kappas=(1.0, 2.0), qs=(1, 4)))
+    >>> ax.get_xlabel()
+    'window (taps)'
+    """
+    import matplotlib.pyplot as plt
+
+    from .pareto import ParetoFront
+
+    if not isinstance(front, ParetoFront):
+        raise TypeError(f"front must be a ParetoFront, got {type(front).__name__}")
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    else:
+        fig = ax.figure
+    ax.scatter([p.ntaps for p in front.candidates], [p.noise_l2 for p in front.candidates],
+               s=10, color="0.75", label="dominated", zorder=1)
+    att = np.array([p.attenuation for p in front.table], dtype=float)
+    delays = np.array([p.delay for p in front.table], dtype=float)
+    sizes = (30.0 + 170.0 * delays / delays.max() if front.kind == "causal" and delays.max() > 0
+             else np.full(len(front.table), 40.0))
+    points = ax.scatter([p.ntaps for p in front.table], [p.noise_l2 for p in front.table],
+                        c=np.nan_to_num(att, nan=0.0), s=sizes, cmap="viridis",
+                        edgecolors="k", linewidths=0.5, label="non-dominated", zorder=2)
+    for p in front.table:
+        ka = f"{p.kappa:g}" if p.kappa == p.mu else f"{p.kappa:g}/{p.mu:g}"
+        ax.annotate(f"{ka}, {p.q}", (p.ntaps, p.noise_l2), fontsize=6,
+                    xytext=(3, 3), textcoords="offset points")
+    fig.colorbar(points, ax=ax, label=f"attenuation beyond {front.stopband:g} Hz (dB)")
+    ax.set_xlabel("window (taps)")
+    ax.set_ylabel("noise gain sqrt(Σh²)")
+    ax.set_title(f"{front.kind} Jacobi, order {front.order}, cutoff {front.target:g} Hz at "
+                 f"{front.fs:g} Hz (labels: κ, q)", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="upper right")
+    return fig, ax
