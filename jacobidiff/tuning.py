@@ -14,15 +14,20 @@ the window for every design the source uses (checked in the tests).
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
 
 from . import _validation as check
+from .autodesign import KAPPAS, OBJECTIVES, Candidate, DesignRelaxedWarning, Request, search
 from .designs import CausalJacobi, CentralJacobi
 from .discretization import RULES
+from .spectra import as_spectrum, tap_mse
 
 if TYPE_CHECKING:
     from .bounds import ErrorBounds
@@ -30,9 +35,17 @@ if TYPE_CHECKING:
     from .filters import Filter, FIRFilter
 
 Kind = Literal["causal", "central"]
-Objective = Literal["noise_l2", "noise_l1", "delay"]
+Objective = Literal["mse", "noise_l2", "noise_l1", "delay", "attenuation"]
 KINDS: tuple[str, ...] = ("causal", "central")
-OBJECTIVES: tuple[str, ...] = ("noise_l2", "noise_l1", "delay")
+
+__all__ = [
+    "OBJECTIVES",
+    "Candidate",
+    "Design",
+    "DesignRelaxedWarning",
+    "design",
+    "match_cutoff",
+]
 
 
 @dataclass(frozen=True)
@@ -59,6 +72,31 @@ class Design:
         Sampling rate in Hz.
     rule : str
         Discretization rule.
+    objective : str
+        What the choice minimized (``"mse"``, ``"noise_l2"``, ``"noise_l1"``, ``"delay"``)
+        or maximized (``"attenuation"``); ``"cutoff"`` when every parameter was given and
+        only the window was tuned.
+    objective_value : float
+        Its value for :attr:`filter` (MSE in the derivative's units², noise gains, delay
+        in s, attenuation in dB).
+    predicted_mse : float or None
+        Mean-square error predicted by the signal and noise models
+        (:func:`jacobidiff.spectra.predicted_mse`; the edges count when ``samples`` was
+        given).
+    active_constraints : tuple of str
+        Constraints at (or within 2 % / 1 dB of) their limit: ``"max_delay"``,
+        ``"min_attenuation"``, ``"samples"`` (window over 90 % of the record),
+        ``"reject"``.
+    relaxed : tuple of str
+        Constraints that could not be met and were relaxed (``"min_attenuation"``,
+        ``"max_delay"``, ``"cutoff"``); empty when the request was feasible.
+    runners_up : tuple of Candidate
+        The other evaluated designs, best first (feasible ones first).
+    edge_filter : FIRFilter or None
+        For central designs chosen with ``samples``: the shorter nested design that
+        estimates the boundary samples (see :attr:`filter_with_edges`).
+    reject : tuple of float
+        Frequencies (Hz) where the response is exactly zero.
     """
 
     filter: FIRFilter
@@ -69,6 +107,14 @@ class Design:
     N: int
     fs: float
     rule: str
+    objective: str = "cutoff"
+    objective_value: float = math.nan
+    predicted_mse: float | None = None
+    active_constraints: tuple[str, ...] = ()
+    relaxed: tuple[str, ...] = ()
+    runners_up: tuple[Candidate, ...] = ()
+    edge_filter: FIRFilter | None = None
+    reject: tuple[float, ...] = ()
 
     @property
     def T(self) -> float:
@@ -106,6 +152,37 @@ class Design:
     def relative_error(self) -> float:
         """``(cutoff - target) / target``."""
         return (self.cutoff - self.target) / self.target
+
+    @property
+    def filter_with_edges(self) -> FIRFilter:
+        """:attr:`filter` with its boundary samples from :attr:`edge_filter` when there is
+        one (``FIRFilter.with_edges``), else :attr:`filter` itself."""
+        if self.edge_filter is None:
+            return self.filter
+        return self.filter.with_edges(self.edge_filter)
+
+    @property
+    def record(self) -> Candidate:
+        """The chosen design as a row of the runner-up table."""
+        d, f = self.design, self.filter
+        xi = 0.5 if isinstance(d, CentralJacobi) else d.xi_value  # type: ignore[attr-defined]
+        return Candidate(kind="central" if isinstance(d, CentralJacobi) else "causal",
+                         kappa=d.kappa, mu=d.mu, q=d.q, xi=xi, N=self.N, cutoff=self.cutoff,
+                         delay=f.delay, noise_l1=float(np.sum(np.abs(f.taps))),
+                         noise_l2=float(np.sqrt(np.sum(f.taps ** 2))),
+                         attenuation=(self.objective_value if self.objective == "attenuation"
+                                      else math.nan),
+                         predicted_mse=(math.nan if self.predicted_mse is None
+                                        else self.predicted_mse),
+                         objective_value=self.objective_value, feasible=not self.relaxed)
+
+    def runner_up_table(self) -> tuple[tuple[str, ...], list[tuple[Any, ...]]]:
+        """``(columns, rows)``: the chosen design first, then :attr:`runners_up`.
+
+        Columns are :attr:`Candidate.COLUMNS` (Hz, s, dB); the CLI prints them.
+        """
+        rows = [self.record.row()] + [c.row() for c in self.runners_up]
+        return Candidate.COLUMNS, rows
 
 
 def _make(kind: str, order: int, kappa: float, mu: float, q: int, xi: float | str,
@@ -183,11 +260,23 @@ def _tune_window(kind: str, order: int, target: float, fs: float, kappa: float, 
                   step_cutoffs=(fc(N + step), fc(N - step)), N=N, fs=fs, rule=rule)
 
 
-def design(order: int, cutoff: float, fs: float, kind: Kind = "causal", kappa: float = 2.0,
-           mu: float = 2.0, q: int = 1, xi: float | Literal["optimal"] = "optimal",
-           rule: str = "exact", *, minimize: Objective | None = None,
+def design(order: int, cutoff: float, fs: float, kind: Kind = "causal",
+           kappa: float | None = None, mu: float | None = None, q: int | None = None,
+           xi: float | Literal["optimal"] | None = None, rule: str = "exact", *,
+           minimize: Objective | None = "mse", noise: Any = None, signal: Any = None,
+           max_delay: float | None = None, min_attenuation: float | None = None,
+           stopband: float | None = None, samples: int | None = None,
+           reject: float | Sequence[float] | None = None, strict: bool = False,
            kappas: Sequence[float] | None = None, qs: Sequence[int] | None = None) -> Design:
-    """Jacobi differentiator whose realized ``-3dB`` cutoff is closest to ``cutoff``.
+    """The Jacobi differentiator for a cutoff, a record and a noise: every free parameter chosen.
+
+    The window is always chosen so that the **realized** filter's ``-3dB`` cutoff is the
+    closest to ``cutoff``. Parameters left ``None`` (``kappa``, ``mu``, ``q``, and ``xi``
+    of causal designs) are searched to minimize ``minimize`` under the constraints
+    (:mod:`jacobidiff.autodesign` describes the search, the default models and the
+    relaxation; the MSE is defined in :mod:`jacobidiff.spectra`). Given values are kept:
+    with ``kappa``, ``mu`` and ``q`` all given and no constraint, the result is the window
+    tuning of SPEC §7 alone.
 
     Parameters
     ----------
@@ -200,33 +289,67 @@ def design(order: int, cutoff: float, fs: float, kind: Kind = "causal", kappa: f
         Sampling rate in Hz.
     kind : {"causal", "central"}
         Causal (on-line, delay ``T xi``) or central (off-line, zero delay, even window).
-    kappa, mu : float
-        Weight exponents (``kappa`` at the newest / future end).
-    q : int
-        Truncation order.
-    xi : "optimal" or float
-        Delay ratio of causal designs (ignored for central ones).
+    kappa, mu : float, optional
+        Weight exponents (``kappa`` at the newest / future end), ``> -1``; free if None.
+        When both are free they are searched tied (``kappa = mu``) for central designs and
+        independently for causal ones.
+    q : int, optional
+        Truncation order ``>= 0``; free if None.
+    xi : "optimal" or float in [0, 1], optional
+        Delay ratio of causal designs (ignored for central ones). Free (None): the optimal
+        root, lowered only as much as ``max_delay`` requires.
     rule : {"trapezoidal", "midpoint", "simpson", "product", "exact"}, default "exact"
         Discretization rule; the cutoff is that of the filter realized with this rule.
-    minimize : {"noise_l2", "noise_l1", "delay"}, optional
-        Also search ``kappa = mu`` over ``kappas`` and ``q`` over ``qs``: each candidate is
-        tuned to the target, and the one with the smallest objective among those whose
-        achieved cutoff is at least the target (or, if none is, the closest) is returned.
+        ``reject`` needs ``"exact"``.
+    minimize : {"mse", "noise_l2", "noise_l1", "delay", "attenuation"}, default "mse"
+        ``"mse"``: the predicted mean-square error (:func:`jacobidiff.spectra.predicted_mse`
+        with ``signal`` and ``noise``); ``"noise_l2"`` / ``"noise_l1"``: ``sqrt(sum h^2)`` /
+        ``sum |h|`` among windows with cutoff at or above the target; ``"delay"`` (s);
+        ``"attenuation"``: maximize the attenuation beyond ``stopband``. ``None`` is
+        ``"mse"``.
+    noise, signal : optional
+        Models: a float (white noise σ), a :class:`jacobidiff.spectra.Spectrum`, a
+        ``(f_hz, psd)`` pair (one-sided density) or a density callable; see
+        :func:`jacobidiff.spectra.estimate_spectra` for models from data. Default: the
+        signal flat up to ``cutoff``, white noise of the same density (the cutoff is where
+        the signal meets the noise floor).
+    max_delay : float, optional
+        Largest delay in seconds (causal designs).
+    min_attenuation : float, optional
+        Smallest attenuation in dB (``> 0``) of the normalized amplitude
+        ``|H(f)| / (2 pi f)^n`` at every ``f`` from ``stopband`` to ``fs/2``.
+    stopband : float, optional
+        Stopband edge in Hz, ``cutoff < stopband <= fs/2`` (default ``2 cutoff``).
+    samples : int, optional
+        Record length: the window (and the nested edge design) must fit in it, and the MSE
+        counts the boundary estimates of ``edges="shrink"``.
+    reject : float or sequence of float, optional
+        Frequencies in Hz (``0 < f <= fs/2``) where the realized response must be exactly
+        zero; the moment conditions are kept (:mod:`jacobidiff.rejection`).
+    strict : bool, default False
+        Raise ``ValueError`` instead of relaxing an infeasible request.
     kappas : sequence of float, optional
-        Values of ``kappa = mu`` searched when ``minimize`` is given (default
-        ``0, 0.5, 1, 2, 3, 4``).
+        Grid of the free weight exponents (default ``0, 0.5, 1, 2, 3, 4``).
     qs : sequence of int, optional
-        Values of ``q`` searched (default ``0 .. 3``).
+        Grid of a free ``q`` (default ``0 .. 30`` central, a coarse grid refined near the
+        best for causal designs).
 
     Returns
     -------
     Design
+        With the objective, the active and relaxed constraints and the runners-up.
 
     Raises
     ------
     ValueError
-        For invalid parameters, or when even the shortest realizable window has a
-        cutoff more than 10 % below the target (the target is too high for ``fs``).
+        For invalid parameters; with ``strict=True``, for an infeasible request. With all of
+        ``kappa``, ``mu``, ``q`` given and no constraint, also when even the shortest
+        realizable window has a cutoff more than 10 % below the target.
+
+    Warns
+    -----
+    DesignRelaxedWarning
+        When a constraint (or the cutoff itself) had to be relaxed.
 
     Examples
     --------
@@ -234,41 +357,79 @@ def design(order: int, cutoff: float, fs: float, kind: Kind = "causal", kappa: f
     >>> d = design(order=1, cutoff=8.0, fs=100.0, kind="central", kappa=2.0, mu=2.0, q=2)
     >>> d.N, round(d.cutoff, 2)
     (20, 7.69)
+    >>> auto = design(order=1, cutoff=20.0, fs=1000.0, kind="central")
+    >>> auto.objective, len(auto.runners_up) >= 5, abs(auto.relative_error) < 0.05
+    ('mse', True, True)
     """
     order = check.integer("order", order, low=0)
     fs = check.real("fs", fs, low=0.0, low_open=True)
     target = check.real("cutoff", cutoff, low=0.0, high=fs / 2, low_open=True, high_open=True)
     kind = check.choice("kind", kind, KINDS)  # type: ignore[assignment]
     rule = check.choice("rule", rule, RULES)
-    kappa = check.real("kappa", kappa, low=-1.0, low_open=True)
-    mu = check.real("mu", mu, low=-1.0, low_open=True)
-    q = check.integer("q", q, low=0)
-    if minimize is None:
-        return _tune_window(kind, order, target, fs, kappa, mu, q, xi, rule)
-    check.choice("minimize", minimize, OBJECTIVES)
-    ks = [check.real("kappas", k, low=-1.0, low_open=True)
-          for k in (kappas if kappas is not None else (0.0, 0.5, 1.0, 2.0, 3.0, 4.0))]
-    qv = [check.integer("qs", v, low=0) for v in (qs if qs is not None else (0, 1, 2, 3))]
-    if not ks or not qv:
+    objective = "mse" if minimize is None else check.choice("minimize", minimize, OBJECTIVES)
+    kappa_v = None if kappa is None else check.real("kappa", kappa, low=-1.0, low_open=True)
+    mu_v = None if mu is None else check.real("mu", mu, low=-1.0, low_open=True)
+    q_v = None if q is None else check.integer("q", q, low=0)
+    xi_v: float | str | None
+    if xi is None or isinstance(xi, str):
+        xi_v = None if xi is None else check.choice("xi", xi, ("optimal",))
+    else:
+        xi_v = check.real("xi", xi, low=0.0, high=1.0)
+    delay_v = None if max_delay is None else check.real("max_delay", max_delay, low=0.0)
+    att_v = (None if min_attenuation is None
+             else check.real("min_attenuation", min_attenuation, low=0.0, low_open=True))
+    stop_v = (None if stopband is None
+              else check.real("stopband", stopband, low=target, high=fs / 2, low_open=True))
+    samples_v = None if samples is None else check.integer("samples", samples, low=2)
+    reject_v = _reject_frequencies(reject, fs)
+    if reject_v and rule != "exact":
+        raise ValueError(f"reject needs rule='exact' (the rejection conditions are added to "
+                         f"its moment conditions), got rule={rule!r}")
+    ks = tuple(check.real("kappas", k, low=-1.0, low_open=True)
+               for k in (kappas if kappas is not None else KAPPAS))
+    qv = None if qs is None else tuple(check.integer("qs", v, low=0) for v in qs)
+    if not ks or (qv is not None and not qv):
         raise ValueError("kappas and qs must not be empty")
-    candidates: list[Design] = []
-    for k in ks:
-        for qq in qv:
-            try:
-                candidates.append(_tune_window(kind, order, target, fs, k, k, qq, xi, rule))
-            except ValueError:
-                continue
-    if not candidates:
-        raise ValueError(f"no candidate reaches cutoff {target:g} Hz at fs={fs:g} Hz")
+    sig = as_spectrum(signal, "signal")
+    noi = as_spectrum(noise, "noise")
+    from .autodesign import default_models
 
-    def objective(d: Design) -> float:
-        if minimize == "delay":
-            return d.delay
-        return d.noise_l1 if minimize == "noise_l1" else d.noise_l2
+    sig_m, noi_m = default_models(target, fs, sig, noi)
+    constrained = (delay_v is not None or att_v is not None or samples_v is not None
+                   or bool(reject_v))
+    if (kappa_v is not None and mu_v is not None and q_v is not None and not constrained
+            and objective == "mse"):
+        tuned = _tune_window(kind, order, target, fs, kappa_v, mu_v, q_v,
+                             "optimal" if xi_v is None else xi_v, rule)
+        f = tuned.filter
+        mse = float(tap_mse(f.taps, f.lag_samples, fs, order, sig_m, noi_m)[0])
+        return dataclasses.replace(tuned, objective="cutoff", objective_value=mse,
+                                   predicted_mse=mse)
+    req = Request(order=order, target=target, fs=fs, kind=kind, kappa=kappa_v, mu=mu_v,
+                  q=q_v, xi=xi_v, rule=rule, minimize=objective, signal=sig_m, noise=noi_m,
+                  max_delay=delay_v, min_attenuation=att_v, stopband=stop_v,
+                  samples=samples_v, reject=reject_v, kappas=ks, qs=qv)
+    out = search(req, strict=bool(strict))
+    best = out.best
+    return Design(filter=out.filter, design=out.filter.design, target=target,
+                  cutoff=best.cutoff, step_cutoffs=out.step_cutoffs, N=best.N, fs=fs,
+                  rule=rule, objective=objective, objective_value=best.objective_value,
+                  predicted_mse=best.predicted_mse, active_constraints=out.active_constraints,
+                  relaxed=out.relaxed, runners_up=out.runners_up, edge_filter=out.edge_filter,
+                  reject=reject_v)
 
-    ok = [d for d in candidates if d.cutoff >= target]
-    pool = ok or [min(candidates, key=lambda d: abs(d.cutoff - target))]
-    return min(pool, key=objective)
+
+def _reject_frequencies(reject: float | Sequence[float] | None, fs: float) -> tuple[float, ...]:
+    if reject is None:
+        return ()
+    values = np.atleast_1d(np.asarray(reject, dtype=float))
+    if values.ndim != 1:
+        raise ValueError(f"reject must be a frequency or a 1-D sequence of frequencies in Hz, "
+                         f"got shape {values.shape}")
+    out = []
+    for f in values:
+        out.append(check.real("reject", float(f), low=0.0, high=fs / 2, low_open=True))
+    return tuple(sorted(set(out)))
 
 
 @dataclass(frozen=True)

@@ -88,7 +88,10 @@ def test_bad_targets() -> None:
     with pytest.raises(ValueError, match="kind"):
         design(order=1, cutoff=8.0, fs=100.0, kind="acausal")  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="too high"):
-        design(order=2, cutoff=45.0, fs=100.0, kind="central", q=2)
+        design(order=2, cutoff=45.0, fs=100.0, kind="central", kappa=2.0, mu=2.0, q=2)
+    # with kappa and mu free the search relaxes the cutoff instead (or raises if strict)
+    with pytest.raises(ValueError, match="cutoff"):
+        design(order=2, cutoff=45.0, fs=100.0, kind="central", q=2, strict=True)
     with pytest.raises(ValueError, match="minimize"):
         design(order=1, cutoff=8.0, fs=100.0, minimize="taps")  # type: ignore[arg-type]
 
@@ -125,16 +128,34 @@ def test_design_picks_the_closest_window(order: int, kind: str, ratio: float, ka
                                          q: int) -> None:
     fs = 500.0
     target = ratio * fs
+    step = 2 if kind == "central" else 1
+    cls = CentralJacobi if kind == "central" else CausalJacobi
+    degree = cls(order=order, kappa=kappa, mu=kappa, q=q, N=1000).exactness_degree
+    shortest = degree + (-degree) % step  # the shortest realizable window, independently
+
+    def fc(N: int) -> float:
+        return realized_cutoff(kind, order, N, fs, kappa=kappa, mu=kappa, q=q)
+
     try:
         dsg = design(order=order, cutoff=target, fs=fs, kind=kind,  # type: ignore[arg-type]
                      kappa=kappa, mu=kappa, q=q)
-    except ValueError as exc:  # only when the target is above every realizable window
+    except ValueError as exc:
+        # only allowed when even the shortest window stays more than 10 % below the target
         assert "too high" in str(exc)
+        assert fc(shortest) < 0.9 * target
         return
-    longer, shorter = dsg.step_cutoffs
-    for other in (longer, shorter):
-        if not math.isnan(other):
-            assert abs(dsg.cutoff - target) <= abs(other - target) * (1 + 1e-12)
+    assert dsg.N >= shortest and dsg.N % step == 0
+    here = fc(dsg.N)
+    assert dsg.cutoff == pytest.approx(here, rel=1e-12)
+    # both neighbours recomputed independently of the search; a missing one must really be
+    # unrealizable (shorter than the exactness degree allows)
+    for N, reported in ((dsg.N + step, dsg.step_cutoffs[0]), (dsg.N - step, dsg.step_cutoffs[1])):
+        if N < shortest:
+            assert math.isnan(reported)
+            continue
+        other = fc(N)
+        assert reported == pytest.approx(other, rel=1e-12)
+        assert abs(here - target) <= abs(other - target) * (1 + 1e-12)
     assert dsg.asymptotic_cutoff > 0
 
 

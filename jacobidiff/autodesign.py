@@ -1,0 +1,816 @@
+"""The automatic choice of a Jacobi differentiator (SPEC §11): candidate search and ranking.
+
+:func:`jacobidiff.design` calls :func:`search` when any of ``kappa``, ``mu``, ``q``, ``xi``
+is left free or a constraint is given. The search, for a derivative order, a kind, a target
+``-3dB`` cutoff ``f_c`` and a rate ``fs``:
+
+1. **Families.** Every free parameter takes the values of its grid: ``kappa, mu`` in
+   ``kappas`` (default ``0, 0.5, 1, 2, 3, 4``; tied ``kappa = mu`` for central designs
+   when both are free, independent for causal ones), ``q`` in ``qs`` (default ``0 .. 30``
+   for central designs; ``0 .. 6, 8, 10, 12, 15, 20, 25, 30`` for causal ones, refined to
+   the neighbours of the best), ``xi`` the optimal root (and its reduction to meet
+   ``max_delay``).
+2. **Screening without realizing at the user's rate.** Each family is realized once at a
+   reference window of ``N_REF`` intervals (cached with :func:`functools.lru_cache` by
+   kind, order, ``kappa, mu, q, xi``). The continuous kernel's cutoff scales as ``1/T``,
+   so its normalized cutoff ``nu_c = f_c T`` gives the window ``N ≈ nu_c fs / f_c`` and its
+   normalized response predicts the objective (MSE, noise gains, delay, attenuation) at
+   that window before anything else is computed.
+3. **Exact evaluation of the best few.** The ``FINALISTS`` best families (and those
+   tied with them) are realized at ``fs`` with the exact rule (and the rejected
+   frequencies), their window moved to the one whose realized cutoff is closest to the
+   target, and every objective and constraint is measured on the realized taps
+   (:func:`jacobidiff.spectra.predicted_mse` for the MSE, edges included when the record
+   length is known).
+4. **Ranking and relaxation.** Candidates meeting every constraint are ranked by the
+   objective. When none does, the constraints are relaxed in the order
+   ``min_attenuation``, ``max_delay``, ``cutoff`` (the least important first): among the
+   candidates the closest to meeting a constraint are kept and the constraint is recorded
+   as relaxed.
+
+The default models when none is given: the signal is flat (one-sided density 1) up to the
+target cutoff and zero above — the "band-limited signal" a cutoff stands for — and the
+noise is white with the same density, i.e. the cutoff is where the signal meets the noise
+floor. When only one model is given, the other is set to the same density at the cutoff.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .designs import CausalJacobi, CentralJacobi, optimal_xi
+from .discretization import WeightedFit, fit_weights, tap_positions
+from .filters import FIRFilter
+from .rejection import constrained_taps, fit_taps
+from .spectra import Spectrum, band_limited, tap_mse, white_noise
+
+if TYPE_CHECKING:
+    from .designs import _JacobiBase
+
+#: Reference window (sampling intervals) of the normalized family profiles.
+N_REF = 512
+#: Frequency grid of the profiles: ``PROFILE_GRID`` points per reference sampling rate.
+PROFILE_GRID = 8192
+#: Families realized exactly at the user's rate after screening.
+FINALISTS = 8
+#: Largest window considered (sampling intervals) when the record length is not given.
+N_LIMIT = 100_000
+#: Default grids.
+KAPPAS: tuple[float, ...] = (0.0, 0.5, 1.0, 2.0, 3.0, 4.0)
+QS_CENTRAL: tuple[int, ...] = tuple(range(31))
+QS_CAUSAL: tuple[int, ...] = (0, 1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 20, 25, 30)
+#: Inner (edge) designs of central filters: ``(kappa = mu, q)``.
+EDGE_FAMILIES: tuple[tuple[float, int], ...] = tuple((k, q) for k in (0.0, 1.0, 2.0, 4.0)
+                                                     for q in (0, 1, 2, 4))
+#: Names of the objectives.
+OBJECTIVES: tuple[str, ...] = ("mse", "noise_l2", "noise_l1", "delay", "attenuation")
+#: Relaxation order (first relaxed first).
+RELAX_ORDER: tuple[str, ...] = ("min_attenuation", "max_delay", "cutoff")
+#: Relative distance from the target cutoff still counted as reaching it, when the window
+#: cannot move further (shortest realizable window, or the record length).
+CUTOFF_SLACK = 0.1
+
+
+class DesignRelaxedWarning(UserWarning):
+    """An automatic design could not meet every constraint; the message names what was
+    relaxed (also in ``Design.relaxed``)."""
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One evaluated design: a row of the runner-up table (units: Hz, s, dB).
+
+    ``attenuation`` is ``-20 log10`` of the largest normalized amplitude
+    ``|H(f)| / (2 pi f)^n`` beyond the stopband edge (``nan`` without one);
+    ``objective_value`` is the ranked quantity (for ``"attenuation"`` the attenuation
+    itself, larger is better).
+    """
+
+    kind: str
+    kappa: float
+    mu: float
+    q: int
+    xi: float
+    N: int
+    cutoff: float
+    delay: float
+    noise_l1: float
+    noise_l2: float
+    attenuation: float
+    predicted_mse: float
+    objective_value: float
+    feasible: bool
+
+    #: Column names of :meth:`row`.
+    COLUMNS = ("kind", "kappa", "mu", "q", "xi", "N", "cutoff_hz", "delay_s", "noise_l1",
+               "noise_l2", "attenuation_db", "predicted_mse", "objective", "feasible")
+
+    def row(self) -> tuple[str | float | int | bool, ...]:
+        """The fields in :attr:`COLUMNS` order."""
+        return (self.kind, self.kappa, self.mu, self.q, self.xi, self.N, self.cutoff,
+                self.delay, self.noise_l1, self.noise_l2, self.attenuation,
+                self.predicted_mse, self.objective_value, self.feasible)
+
+
+@dataclass(frozen=True)
+class Request:
+    """A validated :func:`jacobidiff.design` request with every default resolved."""
+
+    order: int
+    target: float
+    fs: float
+    kind: str
+    kappa: float | None
+    mu: float | None
+    q: int | None
+    xi: float | str | None
+    rule: str
+    minimize: str
+    signal: Spectrum
+    noise: Spectrum
+    max_delay: float | None
+    min_attenuation: float | None
+    stopband: float | None
+    samples: int | None
+    reject: tuple[float, ...]
+    kappas: tuple[float, ...]
+    qs: tuple[int, ...] | None
+
+    @property
+    def step(self) -> int:
+        return 2 if self.kind == "central" else 1
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What :func:`search` found: the filter, its record, the ranking and the notes."""
+
+    filter: FIRFilter
+    best: Candidate
+    runners_up: tuple[Candidate, ...]
+    active_constraints: tuple[str, ...]
+    relaxed: tuple[str, ...]
+    edge_filter: FIRFilter | None
+    step_cutoffs: tuple[float, float]
+
+
+def default_models(target: float, fs: float, signal: Spectrum | None,
+                   noise: Spectrum | None) -> tuple[Spectrum, Spectrum]:
+    """The signal and noise models used when one or both are not given (module docs)."""
+    if signal is None and noise is None:
+        return band_limited(target, 1.0), white_noise(math.sqrt(fs / 2.0))
+    if noise is None:
+        assert signal is not None
+        level = float(signal.psd(np.array([target]), fs)[0])
+        if level <= 0.0:
+            level = signal.variance(fs) / target
+        return signal, white_noise(math.sqrt(level * fs / 2.0))
+    if signal is None:
+        level = float(noise.psd(np.array([target]), fs)[0])
+        if level <= 0.0:
+            level = max(noise.variance(fs), 1e-300) * 2.0 / fs
+        return band_limited(target, level), noise
+    return signal, noise
+
+
+# --- families and their normalized profiles ---------------------------------------------
+Family = tuple[float, float, int, "float | str"]
+
+
+def _design(kind: str, order: int, kappa: float, mu: float, q: int, xi: float | str,
+            N: int) -> CausalJacobi | CentralJacobi:
+    if kind == "central":
+        return CentralJacobi(order=order, kappa=kappa, mu=mu, q=q, N=N)
+    return CausalJacobi(order=order, kappa=kappa, mu=mu, q=q, N=N, xi=xi)  # type: ignore[arg-type]
+
+
+def _xi_value(kind: str, order: int, kappa: float, mu: float, q: int, xi: float | str) -> float:
+    if kind == "central":
+        return 0.5
+    return optimal_xi(order, kappa, mu, q) if xi == "optimal" else float(xi)
+
+
+@functools.lru_cache(maxsize=4096)
+def _degree(kind: str, order: int, kappa: float, mu: float, q: int, xi: float | str) -> int:
+    return _design(kind, order, kappa, mu, q, xi, 2 * (order + q + 2)).exactness_degree
+
+
+def fast_taps(kind: str, order: int, kappa: float, mu: float, q: int, xi: float | str, N: int,
+              fs: float, reject_hz: tuple[float, ...] = ()) -> tuple[NDArray[np.float64], float]:
+    """Exact-rule taps of a family at window ``N`` (and exact zeros at ``reject_hz``).
+
+    Returns ``(taps, lag)``, ``lag`` the estimated instant in samples before the newest
+    sample. The taps equal ``design.fir(fs, "exact").taps`` to rounding when nothing is
+    rejected.
+    """
+    degree = _degree(kind, order, kappa, mu, q, xi)
+    lag = _xi_value(kind, order, kappa, mu, q, xi) * N
+    weights = fit_weights(tap_positions(N, "exact"), 0.5 / N, mu, kappa)
+    omegas = [2.0 * math.pi * f / fs for f in reject_hz]
+    return constrained_taps(weights, order, degree, lag, fs, omegas), lag
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A family realized at ``N_REF`` intervals and ``fs = N_REF`` (so ``T = 1``).
+
+    ``nu`` cycles per window; ``err2 = |G - (j 2 pi nu)^n|^2`` and ``gain2 = |G|^2``
+    (``G`` the response relative to the estimated instant); ``nu_c`` the normalized
+    ``-3dB`` cutoff; ``l2sq`` and ``l1`` the noise gains of the reference taps;
+    ``cum_err2`` the running integral of ``err2`` over ``nu``.
+    """
+
+    nu: NDArray[np.float64]
+    err2: NDArray[np.float64]
+    gain2: NDArray[np.float64]
+    cum_err2: NDArray[np.float64]
+    nu_c: float
+    l2sq: float
+    l1: float
+    xi: float
+    degree: int
+
+
+@functools.lru_cache(maxsize=8192)
+def profile(kind: str, order: int, kappa: float, mu: float, q: int,
+            xi: float | str) -> Profile | None:
+    """The normalized profile of a family (``None`` if it cannot be realized)."""
+    n_ref = N_REF
+    try:
+        taps, lag = fast_taps(kind, order, kappa, mu, q, xi, n_ref, float(n_ref))
+    except ValueError:
+        return None
+    if not np.all(np.isfinite(taps)):
+        return None
+    m = PROFILE_GRID
+    k = np.arange(m // 2 + 1)
+    nu = k * n_ref / m
+    resp = np.fft.rfft(taps, n=m) * np.exp(2j * np.pi * lag * k / m)
+    ideal = (2j * np.pi * nu) ** order
+    err2 = np.abs(resp - ideal) ** 2
+    gain2 = np.abs(resp) ** 2
+    amp = np.sqrt(gain2[1:]) / (2 * np.pi * nu[1:]) ** order
+    below = np.flatnonzero(amp < 1.0 / math.sqrt(2.0))
+    if below.size == 0:
+        return None
+    j = int(below[0]) + 1
+    a0, a1 = (amp[j - 2], amp[j - 1]) if j >= 2 else (1.0, amp[0])
+    x0 = nu[j - 1]
+    frac = (a0 - 1.0 / math.sqrt(2.0)) / (a0 - a1) if a0 != a1 else 0.0
+    nu_c = float(x0 + frac * (nu[1] - nu[0]))
+    cum = np.concatenate([[0.0], np.cumsum((err2[1:] + err2[:-1]) / 2 * (nu[1] - nu[0]))])
+    for arr in (nu, err2, gain2, cum):
+        arr.setflags(write=False)
+    return Profile(nu=nu, err2=err2, gain2=gain2, cum_err2=cum, nu_c=nu_c,
+                   l2sq=float(np.sum(taps * taps)), l1=float(np.sum(np.abs(taps))),
+                   xi=_xi_value(kind, order, kappa, mu, q, xi),
+                   degree=_degree(kind, order, kappa, mu, q, xi))
+
+
+def families(req: Request) -> list[Family]:
+    """The parameter combinations searched (module docs, step 1)."""
+    qs = req.qs if req.qs is not None else (QS_CENTRAL if req.kind == "central" else QS_CAUSAL)
+    q_values = (req.q,) if req.q is not None else qs
+    if req.kappa is not None and req.mu is not None:
+        pairs = [(req.kappa, req.mu)]
+    elif req.kappa is not None:
+        pairs = [(req.kappa, m) for m in req.kappas]
+    elif req.mu is not None:
+        pairs = [(k, req.mu) for k in req.kappas]
+    elif req.kind == "central":
+        pairs = [(k, k) for k in req.kappas]
+    else:
+        pairs = [(k, m) for k in req.kappas for m in req.kappas]
+    xi: float | str = "optimal" if req.xi is None or req.kind == "central" else req.xi
+    out: list[Family] = []
+    seen: set[tuple[float, float, int, float]] = set()
+    for k, m in pairs:
+        for q in sorted(q_values):
+            fam: Family = (float(k), float(m), int(q), xi)
+            try:
+                key = (fam[0], fam[1], _degree(req.kind, req.order, *fam),
+                       _xi_value(req.kind, req.order, *fam))
+            except ValueError:
+                continue
+            if req.rule == "exact" and key in seen:
+                continue  # same weights, degree and instant: the same exact taps
+            seen.add(key)
+            out.append(fam)
+    return out
+
+
+# --- screening --------------------------------------------------------------------------
+def _snap(N: float, req: Request, n_min: int, n_max: int) -> int:
+    step = req.step
+    n = math.floor(float(N) / step + 0.5) * step
+    n = max(n, n_min + (-n_min) % step)
+    return min(n, n_max - (n_max % step))
+
+
+def _window_limits(req: Request, degree: int) -> tuple[int, int]:
+    n_min = max(1, degree + 2 * len(req.reject))
+    n_max = N_LIMIT if req.samples is None else req.samples - 1
+    return n_min, n_max
+
+
+def _screen(req: Request, fams: Sequence[Family]) -> list[tuple[float, Family]]:
+    """Predicted objective of every family from its profile (lower is better)."""
+    scored: list[tuple[float, Family]] = []
+    for fam in fams:
+        prof = profile(req.kind, req.order, *fam)
+        if prof is None:
+            continue
+        n_min, n_max = _window_limits(req, prof.degree)
+        if n_max < n_min:
+            continue
+        N = _snap(prof.nu_c * req.fs / req.target, req, n_min, n_max)
+        T = N / req.fs
+        score = _proxy(req, prof, T, N)
+        penalty = 0.0
+        if req.max_delay is not None and req.kind == "causal" and prof.xi * T > req.max_delay:
+            penalty += 1.0
+        fc = prof.nu_c / T
+        if abs(math.log(fc / req.target)) > math.log1p(CUTOFF_SLACK):
+            penalty += 2.0 + abs(math.log(fc / req.target))
+        scored.append((penalty * 1e300 if penalty else score, fam))
+    scored.sort(key=lambda s: s[0])
+    return scored
+
+
+def _proxy(req: Request, prof: Profile, T: float, N: int) -> float:
+    n = req.order
+    scale = T ** (-2 * n)
+    if req.minimize == "noise_l2":
+        return scale * prof.l2sq * N_REF / N
+    if req.minimize == "noise_l1":
+        return T ** (-n) * prof.l1
+    if req.minimize == "delay":
+        return prof.xi * T + 1e-9 * scale * prof.l2sq * N_REF / N
+    if req.minimize == "attenuation":
+        edge = req.stopband if req.stopband is not None else 2.0 * req.target
+        sel = prof.nu >= edge * T
+        if not np.any(sel):
+            return 0.0
+        amp2 = prof.gain2[sel] / (2 * np.pi * prof.nu[sel]) ** (2 * n)
+        return float(np.max(amp2))
+    # mse
+    nyq = min(req.fs * T / 2.0, float(prof.nu[-1]))
+    sel = prof.nu <= nyq
+    nu = prof.nu[sel]
+    f = nu / T
+    total = req.noise.white * scale * prof.l2sq * N_REF / N
+    sig_density = req.signal.psd(f, req.fs)
+    total += scale / T * float(np.trapezoid(prof.err2[sel] * sig_density, nu))
+    if req.noise.density is not None:
+        total += scale / T * float(np.trapezoid(prof.gain2[sel] * req.noise.coloured(f), nu))
+    for spec, curve in ((req.signal, prof.err2), (req.noise, prof.gain2)):
+        for fl, power in spec.lines:
+            if fl <= req.fs / 2:
+                total += scale * power * float(np.interp(fl * T, prof.nu, curve))
+    return total
+
+
+# --- exact evaluation -------------------------------------------------------------------
+@dataclass
+class _Realized:
+    fam: Family
+    N: int
+    taps: NDArray[np.float64]
+    lag: float
+    cutoff: float
+    reaches: bool
+
+
+class _Evaluator:
+    """Realizes families at the user's rate (cached per window) and measures them."""
+
+    def __init__(self, req: Request) -> None:
+        self.req = req
+        self._cache: dict[tuple[Family, int], tuple[NDArray[np.float64], float, float]] = {}
+
+    def realize(self, fam: Family, N: int) -> tuple[NDArray[np.float64], float, float]:
+        key = (fam, N)
+        if key not in self._cache:
+            req = self.req
+            if req.rule == "exact":
+                taps, lag = fast_taps(req.kind, req.order, *fam, N, req.fs, req.reject)
+            else:
+                filt = _design(req.kind, req.order, *fam, N).fir(req.fs, req.rule)  # type: ignore[arg-type]
+                taps, lag = np.asarray(filt.taps), filt.lag_samples
+            self._cache[key] = (taps, lag, _cutoff_of(taps, lag, req))
+        return self._cache[key]
+
+    def tune(self, fam: Family, prof: Profile) -> _Realized | None:
+        """The window whose realized cutoff is closest to the target (within the limits)."""
+        req = self.req
+        n_min, n_max = _window_limits(req, prof.degree)
+        if n_max < n_min:
+            return None
+        step = req.step
+        lo = n_min + (-n_min) % step
+        hi = n_max - (n_max % step)
+        if hi < lo:
+            return None
+        N = _snap(prof.nu_c * req.fs / req.target, req, n_min, n_max)
+        try:
+            fc = self.realize(fam, N)[2]
+            for _ in range(4):  # the cutoff scales as 1/N: one or two corrections suffice
+                guess = _snap(N * fc / req.target, req, n_min, n_max)
+                if guess == N:
+                    break
+                N, fc = guess, self.realize(fam, guess)[2]
+            # closest of N and its neighbours
+            best_n, best_fc = N, fc
+            for cand in (N - step, N + step):
+                if lo <= cand <= hi:
+                    c = self.realize(fam, cand)[2]
+                    if abs(math.log(c / req.target)) < abs(math.log(best_fc / req.target)):
+                        best_n, best_fc = cand, c
+        except (ValueError, np.linalg.LinAlgError):
+            return None
+        if not math.isfinite(best_fc):
+            return None
+        taps, lag, _ = self.realize(fam, best_n)
+        reaches = _reaches(best_fc, req.target, best_n, lo, hi, step, self, fam)
+        return _Realized(fam, best_n, taps, lag, best_fc, reaches)
+
+
+def _reaches(fc: float, target: float, N: int, lo: int, hi: int, step: int, ev: _Evaluator,
+             fam: Family) -> bool:
+    if abs(fc - target) <= CUTOFF_SLACK * target:
+        return True
+    # the target lies between two achievable windows: reached to the quantization of N
+    shorter = ev.realize(fam, N - step)[2] if N - step >= lo else math.nan
+    longer = ev.realize(fam, N + step)[2] if N + step <= hi else math.nan
+    return bool((math.isfinite(shorter) and shorter >= target >= fc)
+                or (math.isfinite(longer) and fc >= target >= longer))
+
+
+def _cutoff_of(taps: NDArray[np.float64], lag: float, req: Request) -> float:
+    from .cutoff import cutoff
+
+    lead = (len(taps) - 1) // 2 if req.kind == "central" else 0
+    filt = FIRFilter(taps, req.fs, req.order, (lag - lead) / req.fs, lead=lead,
+                     exactness_degree=0)
+    try:
+        return float(cutoff(filt))
+    except (ValueError, ArithmeticError):
+        return math.nan
+
+
+def attenuation_db(taps: NDArray[np.float64], fs: float, order: int, edge: float) -> float:
+    """``-20 log10 max |H(f)| / (2 pi f)^n`` over ``[edge, fs/2]``, peaks refined.
+
+    The maximum is taken on an FFT grid of at least 16 points per ``fs / ntaps`` and the
+    three largest local maxima are refined by a bounded scalar search on the exact
+    response.
+    """
+    from scipy import optimize
+
+    if edge >= fs / 2:
+        return math.inf
+    h = np.asarray(taps)
+    m = int(2 ** math.ceil(math.log2(max(4096, 16 * h.size))))
+    f = np.arange(m // 2 + 1) * fs / m
+    amp = np.abs(np.fft.rfft(h, n=m))
+    with np.errstate(divide="ignore"):
+        norm = np.where(f > 0, amp / np.maximum(2 * np.pi * f, 1e-300) ** order, np.inf)
+    sel = np.flatnonzero(f >= edge)
+    vals = norm[sel]
+    k = np.arange(h.size)
+
+    def neg(x: float) -> float:
+        return -abs(np.sum(h * np.exp(-2j * np.pi * x / fs * k))) / (2 * np.pi * x) ** order
+
+    best = float(np.max(vals))
+    best = max(best, -neg(edge), -neg(fs / 2))
+    peaks = np.argsort(vals)[-3:]
+    for p in peaks:
+        a = f[sel[max(p - 1, 0)]]
+        b = f[sel[min(p + 1, sel.size - 1)]]
+        if b > a:
+            res = optimize.minimize_scalar(neg, bounds=(a, b), method="bounded",
+                                           options={"xatol": 1e-9 * fs})
+            best = max(best, -float(res.fun))
+    return float(-20.0 * math.log10(best)) if best > 0 else math.inf
+
+
+# --- the search ---------------------------------------------------------------------------
+def search(req: Request, strict: bool) -> Outcome:
+    """Run the search of the module documentation on a validated request."""
+    fams = families(req)
+    _probe(req, fams)
+    scored = _screen(req, fams)
+    if req.kind == "causal" and req.q is None and req.qs is None and scored:
+        # refine q around the best families (the causal q grid is coarse)
+        seen = set(fams)
+        extra: list[Family] = []
+        for _, (k, m, q, xi) in scored[:4]:
+            for dq in (-2, -1, 1, 2):
+                fam = (k, m, q + dq, xi)
+                if 0 <= q + dq <= max(QS_CAUSAL) and fam not in seen:
+                    seen.add(fam)
+                    extra.append(fam)
+        scored = sorted(scored + _screen(req, extra), key=lambda s: s[0])
+    if len(scored) <= 5 * FINALISTS:
+        finalists = [fam for _, fam in scored]
+    else:
+        # the next few too, so that the runner-up table and relaxation have a choice
+        finalists = [fam for _, fam in scored[:FINALISTS + 4]]
+    ev = _Evaluator(req)
+    edges = _EdgeBank(req) if req.samples is not None and req.kind == "central" else None
+    results: list[tuple[Candidate, _Realized, FIRFilter | None, dict[str, float]]] = []
+    for fam in finalists:
+        prof = profile(req.kind, req.order, *fam)
+        if prof is None:
+            continue
+        real = ev.tune(fam, prof)
+        if real is None:
+            continue
+        real, fam = _meet_delay(req, ev, real, prof)
+        results.append(_measure(req, real, edges))
+    if not results:
+        # last resort (tiny records, extreme targets): the shortest q = 0 design
+        results = _fallback(req, ev, edges)
+    ranked, active, relaxed = _rank(req, results)
+    if relaxed:
+        msg = (f"design request infeasible as stated (order={req.order}, cutoff={req.target:g} "
+               f"Hz, fs={req.fs:g} Hz, kind={req.kind!r}); relaxed: {', '.join(relaxed)}")
+        if strict:
+            raise ValueError(msg.replace("relaxed:", "constraints that cannot be met:")
+                             + " (strict=True)")
+        warnings.warn(msg, DesignRelaxedWarning, stacklevel=3)
+    cand, real, inner, _ = ranked[0]
+    filt = build_filter(req, real.fam, real.N)
+    step = req.step
+    n_min, n_max = _window_limits(req, _degree(req.kind, req.order, *real.fam))
+
+    def neighbour(N: int) -> float:
+        if N < n_min or N > n_max:
+            return math.nan
+        try:
+            return ev.realize(real.fam, N)[2]
+        except ValueError:
+            return math.nan
+
+    return Outcome(filter=filt, best=cand, runners_up=tuple(r[0] for r in ranked[1:]),
+                   active_constraints=active, relaxed=relaxed, edge_filter=inner,
+                   step_cutoffs=(neighbour(real.N + step), neighbour(real.N - step)))
+
+
+def _probe(req: Request, fams: Sequence[Family]) -> None:
+    """Realize one family with the library's own code so that a configuration error (a
+    rule the kind does not offer, a weight singular for the rule) keeps its own message."""
+    if not fams:
+        raise ValueError("no parameter combination to search (empty grids)")
+    fam = fams[0]
+    degree = _degree(req.kind, req.order, *fam)
+    N = degree + 2 + (degree % 2)
+    _design(req.kind, req.order, *fam, N).fir(req.fs, req.rule)  # type: ignore[arg-type]
+
+
+def _meet_delay(req: Request, ev: _Evaluator, real: _Realized,
+                prof: Profile) -> tuple[_Realized, Family]:
+    """Causal designs with free ``xi``: lower ``xi`` until the delay meets ``max_delay``."""
+    if (req.kind != "causal" or req.max_delay is None or req.xi is not None):
+        return real, real.fam
+    delay = real.lag / req.fs
+    if delay <= req.max_delay:
+        return real, real.fam
+    k, m, q, _ = real.fam
+    fam: Family = (k, m, q, "optimal")
+    current = real
+    for _ in range(3):
+        xi = max(0.0, min(1.0, req.max_delay * req.fs / current.N))
+        fam = (k, m, q, round(xi, 12))
+        prof2 = profile(req.kind, req.order, *fam)
+        if prof2 is None:
+            return current, current.fam
+        nxt = ev.tune(fam, prof2)
+        if nxt is None:
+            return current, current.fam
+        current = nxt
+        if current.lag / req.fs <= req.max_delay * (1 + 1e-12):
+            break
+    if current.lag / req.fs > req.max_delay * (1 + 1e-12):
+        # same window, xi set so the delay is max_delay exactly
+        xi = max(0.0, min(1.0, req.max_delay * req.fs / current.N))
+        fam = (k, m, q, xi)
+        taps, lag, fc = ev.realize(fam, current.N)
+        current = _Realized(fam, current.N, taps, lag, fc,
+                            abs(fc - req.target) <= CUTOFF_SLACK * req.target)
+    return current, current.fam
+
+
+def _fallback(req: Request, ev: _Evaluator, edges: _EdgeBank | None
+              ) -> list[tuple[Candidate, _Realized, FIRFilter | None, dict[str, float]]]:
+    out = []
+    for k in (0.0, 1.0, 2.0):
+        fam: Family = (k, k, 0, "optimal")
+        degree = _degree(req.kind, req.order, *fam)
+        n_min, n_max = _window_limits(req, degree)
+        if n_max < n_min:
+            continue
+        N = _snap(min(n_max, max(n_min, req.fs / req.target)), req, n_min, n_max)
+        try:
+            taps, lag, fc = ev.realize(fam, N)
+        except ValueError:
+            continue
+        if not math.isfinite(fc):
+            continue
+        out.append(_measure(req, _Realized(fam, N, taps, lag, fc, False), edges))
+    if not out:
+        raise ValueError(f"no Jacobi differentiator of order {req.order} is realizable with "
+                         f"these limits (samples={req.samples}, reject={req.reject})")
+    return out
+
+
+def _measure(req: Request, real: _Realized, edges: _EdgeBank | None
+             ) -> tuple[Candidate, _Realized, FIRFilter | None, dict[str, float]]:
+    taps, lag, N = real.taps, real.lag, real.N
+    kind, order, fs = req.kind, req.order, req.fs
+    l2 = float(np.sqrt(np.sum(taps * taps)))
+    l1 = float(np.sum(np.abs(taps)))
+    delay = 0.0 if kind == "central" else lag / fs
+    edge = req.stopband if req.stopband is not None else 2.0 * req.target
+    att = (attenuation_db(taps, fs, order, edge)
+           if req.min_attenuation is not None or req.minimize == "attenuation" else math.nan)
+    mse = float(tap_mse(taps, lag, fs, order, req.signal, req.noise)[0])
+    inner: FIRFilter | None = None
+    if req.samples is not None:
+        n = req.samples
+        if edges is not None:
+            edge_sum, inner = edges.best(N)
+            if inner is None:
+                edge_sum = _own_edges(req, real)
+        else:
+            edge_sum = _own_edges(req, real)
+        mse = (mse * (n - N) + edge_sum) / n
+    violations = {
+        "cutoff": 0.0 if real.reaches else abs(math.log(real.cutoff / req.target)),
+        "max_delay": (max(0.0, delay - req.max_delay) / max(req.max_delay, 1.0 / fs)
+                      if req.max_delay is not None else 0.0),
+        "min_attenuation": (max(0.0, req.min_attenuation - att)
+                            if req.min_attenuation is not None else 0.0),
+    }
+    value = {"mse": mse, "noise_l2": l2, "noise_l1": l1, "delay": delay,
+             "attenuation": att}[req.minimize]
+    k, m, q, xi = real.fam
+    cand = Candidate(kind=kind, kappa=k, mu=m, q=q, xi=_xi_value(kind, order, k, m, q, xi),
+                     N=N, cutoff=real.cutoff, delay=delay, noise_l1=l1, noise_l2=l2,
+                     attenuation=att, predicted_mse=mse, objective_value=value,
+                     feasible=not any(v > 0 for v in violations.values()))
+    return cand, real, inner, violations
+
+
+def _own_edges(req: Request, real: _Realized) -> float:
+    """Summed MSE of the boundary kernels of the filter itself (uniform-weight fit)."""
+    from .spectra import EDGE_LAG_SAMPLES
+
+    N = real.N
+    lead = N // 2 if req.kind == "central" else 0
+    delay_samples = real.lag - lead
+    k = N
+    head = k - np.arange(k - lead) + delay_samples
+    tail = np.arange(lead) + delay_samples
+    degree = _degree(req.kind, req.order, *real.fam)
+    total = 0.0
+    for lags in (head, tail):
+        if lags.size == 0:
+            continue
+        pick = np.unique(np.rint(np.linspace(0, lags.size - 1,
+                                             min(lags.size, EDGE_LAG_SAMPLES))).astype(int))
+        rows = fit_taps(np.ones(N + 1), req.order, degree, lags[pick], req.fs)
+        vals = tap_mse(rows, lags[pick], req.fs, req.order, req.signal, req.noise)
+        if pick.size == lags.size:
+            total += float(np.sum(vals))
+        else:
+            logv = np.log(np.maximum(vals, 1e-300))
+            total += float(np.sum(np.exp(np.interp(np.arange(lags.size), pick, logv))))
+    return total
+
+
+class _EdgeBank:
+    """Shorter central designs for the boundary samples (``FIRFilter.with_edges``)."""
+
+    def __init__(self, req: Request) -> None:
+        self.req = req
+        self.entries: list[tuple[int, float, float, float, Family]] = []
+        sub = dataclasses.replace(req, reject=())
+        ev = _Evaluator(sub)
+        for k, q in EDGE_FAMILIES:
+            fam: Family = (k, k, q, "optimal")
+            prof = profile("central", req.order, *fam)
+            if prof is None:
+                continue
+            real = ev.tune(fam, prof)
+            if real is None:
+                continue
+            mse_in = float(tap_mse(real.taps, real.lag, req.fs, req.order, req.signal,
+                                   req.noise)[0])
+            own = _own_edges(sub, real)
+            self.entries.append((real.N, mse_in, own, real.cutoff, fam))
+
+    def best(self, outer_N: int) -> tuple[float, FIRFilter | None]:
+        """Smallest edge-error sum over the inner designs not longer than ``outer_N``."""
+        best_sum, best_entry = math.inf, None
+        lead_out = outer_N // 2
+        for N_in, mse_in, own, _, fam in self.entries:
+            if N_in > outer_N:
+                continue
+            total = own + 2 * (lead_out - N_in // 2) * mse_in
+            if total < best_sum:
+                best_sum, best_entry = total, (fam, N_in)
+        if best_entry is None:
+            return math.inf, None
+        fam, N_in = best_entry
+        sub = dataclasses.replace(self.req, reject=())
+        return best_sum, build_filter(sub, fam, N_in)
+
+
+def _rank(req: Request, results: list[tuple[Candidate, _Realized, FIRFilter | None,
+                                            dict[str, float]]]
+          ) -> tuple[list[tuple[Candidate, _Realized, FIRFilter | None, dict[str, float]]],
+                     tuple[str, ...], tuple[str, ...]]:
+    sign = -1.0 if req.minimize == "attenuation" else 1.0
+
+    def key(r: tuple[Candidate, _Realized, FIRFilter | None, dict[str, float]]
+            ) -> tuple[float, float]:
+        c = r[0]
+        v = c.objective_value
+        if not math.isfinite(v):
+            v = -math.inf if (req.minimize == "attenuation" and v > 0) else math.inf
+        return (sign * v, c.predicted_mse)
+
+    pool = results
+    relaxed: list[str] = []
+    for name in reversed(RELAX_ORDER):  # most important first
+        ok = [r for r in pool if r[3][name] <= 0]
+        if ok:
+            pool = ok
+            continue
+        least = min(r[3][name] for r in pool)
+        pool = [r for r in pool if r[3][name] <= least * (1 + 1e-9) + 1e-12]
+        relaxed.append(name)
+    relaxed_order = tuple(n for n in RELAX_ORDER if n in relaxed)
+    if req.minimize in ("noise_l2", "noise_l1", "delay"):
+        # these objectives reward a lower cutoff: prefer windows at or above the target
+        pool = [r for r in pool if r[0].cutoff >= req.target] or pool
+    best = min(pool, key=key)
+    rest = sorted((r for r in results if r is not best),
+                  key=lambda r: (not r[0].feasible, *key(r)))
+    active = _active(req, best)
+    return [best, *rest], active, relaxed_order
+
+
+def _active(req: Request, best: tuple[Candidate, _Realized, FIRFilter | None,
+                                      dict[str, float]]) -> tuple[str, ...]:
+    c = best[0]
+    out = []
+    if req.max_delay is not None and c.delay >= 0.98 * req.max_delay:
+        out.append("max_delay")
+    if (req.min_attenuation is not None and math.isfinite(c.attenuation)
+            and c.attenuation <= req.min_attenuation + 1.0):
+        out.append("min_attenuation")
+    if req.samples is not None and c.N + 1 >= 0.9 * req.samples:
+        out.append("samples")
+    if req.reject:
+        out.append("reject")
+    return tuple(out)
+
+
+def build_filter(req: Request, fam: Family, N: int) -> FIRFilter:
+    """The :class:`~jacobidiff.FIRFilter` of a family at window ``N`` as ``design`` returns it.
+
+    With the exact rule: the taps of :func:`fast_taps` (equal to ``design_object.fir(fs,
+    "exact")`` to rounding when nothing is rejected; with the rejection conditions
+    otherwise), the same alignment, exactness degree and boundary kernels as the design
+    object's own realization. Other rules: ``design_object.fir(fs, rule)``.
+    """
+    obj = _design(req.kind, req.order, *fam, N)
+    if req.rule != "exact":
+        return obj.fir(req.fs, req.rule)  # type: ignore[arg-type]
+    taps, lag = fast_taps(req.kind, req.order, *fam, N, req.fs, req.reject)
+    lead = N // 2 if req.kind == "central" else 0
+    degree = _degree(req.kind, req.order, *fam)
+    edge = WeightedFit(np.ones(taps.size), req.order, degree, req.fs)
+    label = _label(obj, req)
+    if req.reject:
+        label += ", zeros at " + ", ".join(f"{f:g}" for f in req.reject) + " Hz"
+    return FIRFilter(taps, req.fs, req.order, (lag - lead) / req.fs, lead=lead,
+                     exactness_degree=degree, edge_fit=edge, label=label, design=obj)
+
+
+def _label(obj: _JacobiBase, req: Request) -> str:
+    xi = "" if req.kind == "central" else f" xi={obj._xi_value:.4g}"
+    return (f"{req.kind} Jacobi n={obj.order} κ={obj.kappa:g} μ={obj.mu:g} q={obj.q} "
+            f"T={obj.window(req.fs):g}s{xi} (exact)")
