@@ -13,6 +13,7 @@ Panel and Bokeh are imported here, never by ``import jacobidiff``.
 
 from __future__ import annotations
 
+import functools
 import io
 import math
 from collections.abc import Sequence
@@ -45,16 +46,41 @@ LABELS: dict[str, str] = {
     "edges": "edges", "reject": "reject (Hz, automatic)",
 }
 _COLORS = Category10[10]
+#: Indices of the tabs computed only while shown.
+TIME_TAB, EXPORT_TAB = 2, 3
 _TABLE_FIELDS: tuple[tuple[str, str], ...] = (
     ("name", "filter"), ("cutoff_hz", "cutoff (Hz)"), ("delay_s", "delay (s)"),
     ("ntaps", "taps"), ("exactness_degree", "exact degree"), ("noise_l1", "Σ|h| (s^-n)"),
     ("noise_l2", "√Σh² (s^-n)"), ("truncation_moment", "truncation coeff."))
 
 
-def _finite(values: Any) -> list[float]:
-    """Plain floats with ``nan`` where not finite (JSON-safe for Bokeh)."""
+def _finite(values: Any) -> np.ndarray:
+    """A float array with ``nan`` where not finite (sent to the page as a binary buffer)."""
     a = np.asarray(values, dtype=float)
-    return [float(v) if math.isfinite(v) else math.nan for v in a]
+    return np.where(np.isfinite(a), a, np.nan)
+
+
+def _update(source: ColumnDataSource, data: dict[str, Any]) -> None:
+    """Replace ``source.data`` unless every column is already equal (saves a round trip)."""
+    old = source.data
+    if set(old) == set(data) and all(_same(old[k], v) for k, v in data.items()):
+        return
+    source.data = data
+
+
+def _same(a: Any, b: Any) -> bool:
+    try:
+        return bool(np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True))
+    except (TypeError, ValueError):
+        return bool(list(a) == list(b))
+
+
+def _text(export: Any, r: model.Realized) -> str:
+    """An export's text, or the library's reason why this filter cannot be exported so."""
+    try:
+        return str(export(r))
+    except ValueError as exc:
+        return f"not available: {exc}"
 
 
 def _cell(value: Any) -> Any:
@@ -100,6 +126,7 @@ class Designer:
         self.status = pn.pane.Markdown("", css_classes=["jd-status"])
         self.signal_status = pn.pane.Markdown("", css_classes=["jd-signal-status"])
         self.realized: model.Realized | None = None
+        self._stale: set[int] = set()
         self.overlays: list[Filter] = []
         self.plots = self._frequency_plots()
         self.time_plots = self._time_plots()
@@ -108,6 +135,7 @@ class Designer:
         bind(self.refresh, **{p: self.state.param[p] for p in DESIGN_PARAMETERS}, watch=True)
         bind(self.refresh_signal, **{p: self.state.param[p] for p in SIGNAL_PARAMETERS},
              watch=True)
+        bind(self.refresh_tab, self.tabs.param.active, watch=True)
         self.refresh()
 
     # --- construction --------------------------------------------------------------------
@@ -235,9 +263,10 @@ class Designer:
                            label="SVG", css_classes=["jd-download-svg"]))
         exports = pn.Column(downloads, self.spec_text, self.snippet_text, self.header_text,
                             sizing_mode="stretch_width")
-        tabs = pn.Tabs(("Frequency", frequency), ("Table", table), ("Time domain", time),
-                       ("Export", exports), sizing_mode="stretch_width")
-        return pn.Row(controls, tabs, sizing_mode="stretch_width")
+        self.tabs = pn.Tabs(("Frequency", frequency), ("Table", table), ("Time domain", time),
+                            ("Export", exports), sizing_mode="stretch_width",
+                            css_classes=["jd-tabs"])
+        return pn.Row(controls, self.tabs, sizing_mode="stretch_width")
 
     def _table(self, name: str, fields: Sequence[tuple[str, str]]) -> DataTable:
         cols = [TableColumn(field=key, title=title,
@@ -253,11 +282,11 @@ class Designer:
             if r is None:
                 return io.StringIO("")
             if what == "spec":
-                return io.StringIO(model.spec_json(r))
+                return io.StringIO(_text(model.spec_json, r))
             if what == "python":
                 return io.StringIO(model.python_snippet(r))
             if what == "header":
-                return io.StringIO(model.c_header(r) or "")
+                return io.StringIO(_text(model.c_header, r))
             return io.BytesIO(model.figure_bytes([r.filter, *self.overlays], what))
 
         return content
@@ -268,11 +297,13 @@ class Designer:
         for name, pane in self.errors.items():
             if name == "signal":
                 continue
-            pane.object = message if name == target else ""
-            pane.visible = name == target
+            show = bool(message) and name == target
+            if pane.visible != show or (show and pane.object != message):
+                pane.object = message if show else ""
+                pane.visible = show
 
     def refresh(self, **_: Any) -> None:
-        """Recompute the design from the state and redraw every frequency-domain view."""
+        """Recompute the design from the state and redraw every view (one batch of events)."""
         try:
             settings = self.state.settings()
             r = model.realize(settings)
@@ -280,49 +311,68 @@ class Designer:
             main = model.curves(r.filter)
             over = [model.curves(f, main.f) for f in overlays]
             rows = model.summary_rows([r.filter, *overlays])
-            fc = rows[0].cutoff_hz
             columns, ranking = model.runners_up(r)
         except (ValueError, TypeError) as exc:
             field = getattr(exc, "field", None) or model.field_of_error(str(exc))
             self._show_error(field, str(exc))
             return
-        self._show_error("", "")
         self.realized, self.overlays = r, overlays
-        taps = np.asarray(r.filter.taps, dtype=float)
         with pn.io.hold():
-            s = self.sources
-            s["magnitude"].data = {"f": main.f, "y": _finite(main.magnitude_db),
-                                   "ideal": _finite(main.ideal_db)}
-            s["phase"].data = {"f": main.f, "y": _finite(main.phase_deg)}
-            s["group-delay"].data = {"f": main.f, "y": _finite(main.group_delay)}
-            s["amplitude"].data = {"f": main.f, "y": _finite(main.normalized_amplitude),
-                                   "ideal": np.ones(main.f.size)}
-            s["taps"].data = {"k": np.arange(taps.size), "h": taps,
-                              "t": (r.filter.lag_samples - np.arange(taps.size)) / r.filter.fs}
-            colors = [_COLORS[(i + 1) % 10] for i in range(len(over))]
-            labels = [c.label for c in over]
-            for key, attr in (("magnitude", "magnitude_db"), ("phase", "phase_deg"),
-                              ("group-delay", "group_delay"),
-                              ("amplitude", "normalized_amplitude")):
-                s[f"overlay-{key}"].data = {"xs": [c.f for c in over],
-                                            "ys": [_finite(getattr(c, attr)) for c in over],
-                                            "label": labels, "color": colors}
-            s["summary"].data = {key: [_cell(getattr(row, key)) for row in rows]
-                                 for key, _ in _TABLE_FIELDS}
-            self.cutoff_span.location = fc
-            self.runners_table.columns = [TableColumn(field=c, title=c) for c in columns]
-            s["runners-up"].data = {c: [_cell(row[i]) if not isinstance(row[i], str)
-                                        else row[i] for row in ranking]
-                                    for i, c in enumerate(columns)}
-            self.spec_text.value = model.spec_json(r)
+            self._show_error("", "")
+            self._draw(r, main, over, rows, columns, ranking)
+            self._stale = {TIME_TAB, EXPORT_TAB}
+            self._draw_tab(self.tabs.active)
+
+    def refresh_tab(self, active: int) -> None:
+        """Bring the newly shown tab up to date (the time domain and exports are computed
+        only while their tab is shown)."""
+        with pn.io.hold():
+            self._draw_tab(active)
+
+    def _draw_tab(self, active: int) -> None:
+        if active not in self._stale or self.realized is None:
+            return
+        self._stale.discard(active)
+        if active == TIME_TAB:
+            self._draw_signal()
+        else:
+            r = self.realized
+            self.spec_text.value = _text(model.spec_json, r)
             self.snippet_text.value = model.python_snippet(r)
-            self.header_text.value = model.c_header(r) or "(C export not installed)"
-            kappa, mu, q, xi = r.params
-            xi_txt = f"{xi:.4g}" if isinstance(xi, float) else str(xi)
-            self.status.object = (f"**{r.filter.name}** — {r.filter.ntaps} taps, cutoff "
-                                  f"{fc:.6g} Hz, delay {r.filter.delay:.6g} s, κ={kappa:g} "
-                                  f"μ={mu:g} q={q} ξ={xi_txt}")
-        self.refresh_signal()
+            self.header_text.value = _text(model.c_header, r)
+
+    def _draw(self, r: model.Realized, main: model.Curves, over: list[model.Curves],
+              rows: list[model.Row], columns: list[str], ranking: list[list[Any]]) -> None:
+        s = self.sources
+        taps = np.asarray(r.filter.taps, dtype=float)
+        _update(s["magnitude"], {"f": main.f, "y": _finite(main.magnitude_db),
+                                 "ideal": _finite(main.ideal_db)})
+        _update(s["phase"], {"f": main.f, "y": _finite(main.phase_deg)})
+        _update(s["group-delay"], {"f": main.f, "y": _finite(main.group_delay)})
+        _update(s["amplitude"], {"f": main.f, "y": _finite(main.normalized_amplitude),
+                                 "ideal": np.ones(main.f.size)})
+        _update(s["taps"], {"k": np.arange(taps.size), "h": taps,
+                            "t": (r.filter.lag_samples - np.arange(taps.size)) / r.filter.fs})
+        colors = [_COLORS[(i + 1) % 10] for i in range(len(over))]
+        labels = [c.label for c in over]
+        for key, attr in (("magnitude", "magnitude_db"), ("phase", "phase_deg"),
+                          ("group-delay", "group_delay"), ("amplitude", "normalized_amplitude")):
+            _update(s[f"overlay-{key}"], {"xs": [c.f for c in over],
+                                          "ys": [_finite(getattr(c, attr)) for c in over],
+                                          "label": labels, "color": colors})
+        _update(s["summary"], {key: [_cell(getattr(row, key)) for row in rows]
+                               for key, _ in _TABLE_FIELDS})
+        fc = rows[0].cutoff_hz
+        self.cutoff_span.location = fc
+        if [c.field for c in self.runners_table.columns] != columns:
+            self.runners_table.columns = [TableColumn(field=c, title=c) for c in columns]
+        _update(s["runners-up"], {c: [_cell(row[i]) for row in ranking]
+                                  for i, c in enumerate(columns)})
+        kappa, mu, q, xi = r.params
+        xi_txt = f"{xi:.4g}" if isinstance(xi, float) else str(xi)
+        self.status.object = (f"**{r.filter.name}** — {r.filter.ntaps} taps, cutoff "
+                              f"{fc:.6g} Hz, delay {r.filter.delay:.6g} s, κ={kappa:g} "
+                              f"μ={mu:g} q={q} ξ={xi_txt}")
 
     def _signal(self) -> Signal:
         st = self.state
@@ -330,10 +380,14 @@ class Designer:
             if not st.csv:
                 raise ValueError("load a CSV file (one column x, or two columns t, x)")
             return csv_signal(st.csv, float(st.fs))
-        return builtin_signal(st.signal, float(st.fs), int(st.order))
+        return _builtin(st.signal, float(st.fs), int(st.order))
 
     def refresh_signal(self, **_: Any) -> None:
         """Recompute the time-domain tab (signal, estimate, truth) for the current design."""
+        self._stale.add(TIME_TAB)
+        self.refresh_tab(self.tabs.active)
+
+    def _draw_signal(self) -> None:
         r = self.realized
         pane = self.errors["signal"]
         if r is None:
@@ -344,15 +398,20 @@ class Designer:
         except (ValueError, TypeError) as exc:
             pane.object, pane.visible = str(exc), True
             return
-        pane.object, pane.visible = "", False
-        with pn.io.hold():
-            self.sources["signal"].data = {"t": sig.t, "x": sig.x}
-            self.sources["estimate"].data = {"t": est.t, "y": _finite(est.y)}
-            truth = sig.truth if sig.truth is not None else np.array([])
-            self.sources["truth"].data = {"t": sig.t[:truth.size], "y": truth}
-            rmse = "" if est.rmse is None else f", RMSE against the truth {est.rmse:.4g}"
-            self.signal_status.object = (f"{sig.name}: {sig.t.size} samples at "
-                                         f"{sig.fs:g} Hz; delay {est.delay:.6g} s{rmse}")
+        if pane.visible:
+            pane.object, pane.visible = "", False
+        _update(self.sources["signal"], {"t": sig.t, "x": sig.x})
+        _update(self.sources["estimate"], {"t": est.t, "y": _finite(est.y)})
+        truth = sig.truth if sig.truth is not None else np.array([])
+        _update(self.sources["truth"], {"t": sig.t[:truth.size], "y": truth})
+        rmse = "" if est.rmse is None else f", RMSE against the truth {est.rmse:.4g}"
+        self.signal_status.object = (f"{sig.name}: {sig.t.size} samples at {sig.fs:g} Hz; "
+                                     f"delay {est.delay:.6g} s{rmse}")
+
+
+@functools.lru_cache(maxsize=8)
+def _builtin(name: str, fs: float, order: int) -> Signal:
+    return builtin_signal(name, fs, order)
 
 
 def app(state: DesignerState | None = None) -> Any:

@@ -14,11 +14,8 @@ every number it shows can be tested here against the library directly:
 
 from __future__ import annotations
 
-import dataclasses
 import functools
-import inspect
 import io
-import json
 import math
 import re
 from collections.abc import Sequence
@@ -171,12 +168,6 @@ def parse_frequencies(text: str) -> tuple[float, ...]:
     return tuple(out)
 
 
-def automatic_available() -> bool:
-    """Whether :func:`jacobidiff.design` can choose its free parameters (``kappa=None``)."""
-    params = inspect.signature(design).parameters
-    return "reject" in params and params["kappa"].default is None
-
-
 @dataclass(frozen=True)
 class Realized:
     """The filter of a :class:`DesignSettings` and, when tuned, its :class:`Design`."""
@@ -228,12 +219,8 @@ def realize(s: DesignSettings) -> Realized:
         if s.window != "cutoff":
             raise SettingsError("cutoff", "the automatic design is tuned to a cutoff: choose "
                                 "the window by cutoff")
-        if not automatic_available():
-            raise SettingsError("", "this version of jacobidiff.design cannot choose kappa, "
-                                "mu and q itself (automatic design not installed)")
-        auto: Any = design
-        d = auto(s.order, s.cutoff, s.fs, kind=s.kind, kappa=None, mu=None, q=None, xi=None,
-                 rule=s.rule, reject=s.reject or None)
+        d = design(s.order, s.cutoff, s.fs, kind=s.kind, kappa=None,  # type: ignore[arg-type]
+                   mu=None, q=None, xi=None, rule=s.rule, reject=s.reject or None)
         return Realized(s, d.filter, d)
     if s.reject:
         raise SettingsError("reject", "rejected frequencies need the automatic design "
@@ -437,57 +424,59 @@ def summary_rows(filters: Sequence[Filter]) -> list[Row]:
 # --------------------------------------------------------------------------------------
 # exports
 # --------------------------------------------------------------------------------------
-def _spec_entry(r: Realized) -> dict[str, Any]:
-    kappa, mu, q, xi = r.params
-    entry: dict[str, Any] = {"kind": r.settings.kind, "kappa": kappa, "mu": mu, "q": q,
-                             "N": r.N, "rule": r.settings.rule}
-    if r.settings.kind == "causal":
-        entry["xi"] = xi
-    return entry
-
-
 def spec_json(r: Realized) -> str:
     """The spec file (JSON) ``jacobidiff compare --spec`` reads, rebuilding this filter.
 
-    The window is written as ``N`` (the realized interval count), so the file rebuilds the
-    same taps whichever way the window was chosen. Rejected frequencies of an automatic
-    design are not part of the spec format and are not written.
+    Written by the library's JSON export (:func:`jacobidiff.export.export_filter`), with
+    the window as ``N`` (the realized interval count), so it rebuilds the same taps
+    whichever way the window was chosen.
+
+    Raises
+    ------
+    ValueError
+        When the spec format cannot express the filter (rejected frequencies).
     """
-    data = {"fs": r.settings.fs, "order": r.settings.order, "filters": [_spec_entry(r)]}
-    return json.dumps(data, indent=2) + "\n"
+    from ..export import export_filter
+
+    files = export_filter(r.filter, "json").files
+    return str(next(iter(files.values())))
 
 
 def python_snippet(r: Realized) -> str:
-    """Python code that rebuilds the filter (``filt``) with the public API."""
+    """Python code that rebuilds the filter (``filt``) with the public API.
+
+    An automatic design is rebuilt by the same call to :func:`jacobidiff.design`; others
+    by their design object with the realized window ``N``.
+    """
     s = r.settings
     kappa, mu, q, xi = r.params
-    lines = ["import numpy as np", ""]
-    if s.kind == "central":
-        lines.append("from jacobidiff import CentralJacobi")
-        lines.append("")
-        lines.append(f"design = CentralJacobi(order={s.order}, kappa={kappa!r}, mu={mu!r}, "
-                     f"q={q}, N={r.N})")
+    if s.automatic:
+        reject = f", reject={list(s.reject)!r}" if s.reject else ""
+        lines = ["from jacobidiff import design", "",
+                 f"dsg = design(order={s.order}, cutoff={s.cutoff!r}, fs={s.fs!r}, "
+                 f"kind={s.kind!r}, rule={s.rule!r}{reject})",
+                 "filt = dsg.filter"]
+    elif s.kind == "central":
+        lines = ["from jacobidiff import CentralJacobi", "",
+                 f"design = CentralJacobi(order={s.order}, kappa={kappa!r}, mu={mu!r}, "
+                 f"q={q}, N={r.N})",
+                 f"filt = design.fir(fs={s.fs!r}, rule={s.rule!r})"]
     else:
-        lines.append("from jacobidiff import CausalJacobi")
-        lines.append("")
-        lines.append(f"design = CausalJacobi(order={s.order}, kappa={kappa!r}, mu={mu!r}, "
-                     f"q={q}, N={r.N}, xi={xi!r})")
-    lines.append(f"filt = design.fir(fs={s.fs!r}, rule={s.rule!r})")
-    lines.append("# y[i] estimates the derivative at t[i] - filt.delay")
+        lines = ["from jacobidiff import CausalJacobi", "",
+                 f"design = CausalJacobi(order={s.order}, kappa={kappa!r}, mu={mu!r}, "
+                 f"q={q}, N={r.N}, xi={xi!r})",
+                 f"filt = design.fir(fs={s.fs!r}, rule={s.rule!r})"]
+    lines.append("# y[i] estimates the derivative at t[i] - filt.delay:")
     lines.append(f"# y = filt.apply(x, edges={s.edges!r})")
     return "\n".join(lines) + "\n"
 
 
-def c_header(r: Realized) -> str | None:
-    """The C header of the filter from the C export, or ``None`` when it is not installed."""
-    from .._extensions import _FILTER_EXTENSIONS
+def c_header(r: Realized) -> str:
+    """The C99 header of the filter from :func:`jacobidiff.export.export_filter`."""
+    from ..export import export_filter
 
-    if "export" not in _FILTER_EXTENSIONS:
-        return None
-    result = r.filter.export("c")
-    files = getattr(result, "files", {})
-    headers = [str(v) for k, v in files.items() if str(k).endswith(".h")]
-    return "\n".join(headers) if headers else None
+    files = export_filter(r.filter, "c").files
+    return "".join(str(v) for k, v in files.items() if k.endswith(".h"))
 
 
 def figure_bytes(filters: Sequence[Filter], fmt: str) -> bytes:
@@ -523,22 +512,12 @@ def saved_filters(saved: Sequence[DesignSettings]) -> list[FIRFilter]:
 
 
 def runners_up(r: Realized) -> tuple[list[str], list[list[Any]]]:
-    """Column names and rows of the automatic design's runners-up (empty when none).
+    """Column names and rows of an automatic design's candidates, the chosen one first.
 
-    Each record of ``Design.runners_up`` (a dataclass or named tuple) gives one row, best
-    first, with its fields as columns.
+    From :meth:`jacobidiff.tuning.Design.runner_up_table`; empty unless
+    ``r.settings.automatic``.
     """
-    records = getattr(r.design, "runners_up", None) or ()
-    columns: list[str] = []
-    rows: list[list[Any]] = []
-    for rec in records:
-        if dataclasses.is_dataclass(rec) and not isinstance(rec, type):
-            values = {f.name: getattr(rec, f.name) for f in dataclasses.fields(rec)}
-        elif hasattr(rec, "_asdict"):
-            values = dict(rec._asdict())
-        else:
-            continue
-        if not columns:
-            columns = list(values)
-        rows.append([values.get(c) for c in columns])
-    return columns, rows
+    if not r.settings.automatic or r.design is None:
+        return [], []
+    columns, rows = r.design.runner_up_table()
+    return list(columns), [list(row) for row in rows]

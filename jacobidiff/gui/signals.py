@@ -107,7 +107,10 @@ def csv_signal(content: bytes, fs: float, name: str = "upload.csv") -> Signal:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / Path(name).name
         path.write_bytes(content)
-        _, data = read_table(path)
+        try:
+            _, data = read_table(path)
+        except ValueError as exc:  # name the upload, not the temporary copy
+            raise ValueError(str(exc).replace(str(path), name)) from None
     if data.shape[0] < 2:
         raise ValueError(f"{name}: at least 2 rows of numbers are needed, got {data.shape[0]}")
     if data.shape[1] > 2:
