@@ -16,8 +16,10 @@ from .comparators import ButterworthDifference, FIRDifference, SavitzkyGolay
 from .continuous import continuous_response
 from .cutoff import cutoff, shape_metrics
 from .designs import CausalJacobi, CentralJacobi, optimal_xi
+from .differentiate import Derivative, differentiate
 from .filters import Filter, FIRFilter, TrimmedEstimate
 from .frequency import FrequencyResponse
+from .pareto import ParetoFront, pareto
 from .plotting import bode_plot
 from .streambank import AlignedEstimates, StreamBank
 from .streaming import FIRStream
@@ -29,6 +31,7 @@ __all__ = [
     "CausalJacobi",
     "CentralJacobi",
     "ContinuousBounds",
+    "Derivative",
     "Design",
     "ErrorBounds",
     "FIRDifference",
@@ -36,6 +39,7 @@ __all__ = [
     "FIRStream",
     "Filter",
     "FrequencyResponse",
+    "ParetoFront",
     "SavitzkyGolay",
     "StreamBank",
     "TrimmedEstimate",
@@ -44,9 +48,11 @@ __all__ = [
     "continuous_response",
     "cutoff",
     "design",
+    "differentiate",
     "error_bounds",
     "match_cutoff",
     "optimal_xi",
+    "pareto",
     "shape_metrics",
 ]
 
