@@ -24,6 +24,7 @@ SCRIPTS: dict[str, tuple[bool, str]] = {
     "bench_robid.py": (False, "robid offline: Tables 4.2 + 4.3 study and MF system build (s)"),
     "bench_emps.py": (False, "EMPS pipelines (median s)"),
     "bench_online.py": (True, ""),
+    "bench_streaming.py": (True, ""),
 }
 
 
