@@ -189,12 +189,12 @@ def _degree_line(filt: FIRFilter, q: QuantizedFilter | None) -> str:
         return (f"exact    : polynomials of degree <= {filt.exactness_degree} are "
                 "differentiated exactly (double taps)")
     if q.dtype != "float32" and q.exactness_degree < 0:
-        worst = float(np.max(q.moment_defects[: q.source_degree + 1]))
+        worst = float(np.max(q.moment_defects[: max(q.source_degree, 0) + 1]))
         return (f"exact    : no moment condition survives the integer taps exactly (largest "
                 f"relative defect {worst:.2g}; double design: degree {q.source_degree}; "
                 f"method {q.method!r}, 'moment' keeps the low ones)")
     if q.dtype == "float32":
-        worst = float(np.max(q.moment_defects[: q.source_degree + 1]))
+        worst = float(np.max(q.moment_defects[: max(q.source_degree, 0) + 1]))
         return (f"exact    : degree {q.source_degree} in double; the float32 taps keep the "
                 f"moment conditions to a relative defect of {worst:.2g}")
     return (f"exact    : polynomials of degree <= {q.exactness_degree} are differentiated "
@@ -343,7 +343,7 @@ def spec_entry(filt: FIRFilter) -> dict[str, Any]:
     Only filters realized from a :class:`~jacobidiff.CausalJacobi` or
     :class:`~jacobidiff.CentralJacobi` design carry what a spec needs; the discretization
     rule is recovered by realizing the design with each rule and keeping the one whose
-    taps are identical.
+    taps agree to 1e-12 of the largest tap (realizations may differ in the last bit).
 
     Raises
     ------
@@ -368,7 +368,8 @@ def spec_entry(filt: FIRFilter) -> dict[str, Any]:
         except ValueError:
             continue
         if (again.ntaps == filt.ntaps and again.lead == filt.lead
-                and np.array_equal(again.taps, filt.taps)):
+                and np.allclose(again.taps, filt.taps, rtol=0,
+                                atol=1e-12 * float(np.max(np.abs(filt.taps))))):
             entry["rule"] = rule
             return entry
     raise ValueError(f"no discretization rule of its design reproduces the taps of "
