@@ -57,7 +57,8 @@ def integer(name: str, value: Any, *, low: int | None = None, high: int | None =
     if (low is not None and v < low) or (high is not None and v > high):
         lo = "-inf" if low is None else str(low)
         hi = "inf" if high is None else str(high)
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {v}")
+        shown = str(v) if abs(v) < 10**15 else f"{'-' if v < 0 else ''}~1e{len(str(abs(v))) - 1}"
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {shown}")
     return v
 
 

@@ -59,10 +59,54 @@ _MOMENT_NODES = 96
 #: Relative tolerance for ``T * fs`` (or an interval end times ``fs``) to count as whole.
 GRID_TOL = 1e-9
 
+#: Largest shape exponent (``l`` of SMF, ``l1``, ``l2`` of JMF, ...): as ``kappa``, ``mu``.
+MAX_EXPONENT = check.MAX_EXPONENT
+#: Largest integer modulating order of HMF and FMF (``n``, ``K``).
+MAX_MODULATING_ORDER = 100
+#: Largest derivative ``k`` of ``g`` that is evaluated (the differentiation order).
+MAX_DERIVATIVE = check.MAX_ORDER
+#: Largest natural log of a value (float64 overflows above ``e^709.78``).
+_LOG_FLOAT_MAX = 709.0
 
-def window_intervals(T: float, fs: float, name: str = "T") -> int:
-    """Number ``N = T * fs`` of sampling intervals in a window, checked to be whole and >= 1."""
-    return check.whole_intervals(name, T, fs, tol=GRID_TOL)
+
+def window_intervals(T: float, fs: float, name: str = "T", *,
+                     max_taps: int = check.MAX_TAPS) -> int:
+    """Number ``N = T * fs`` of sampling intervals in a window, whole, ``>= 1`` and
+    ``N + 1 <= max_taps`` (checked before anything is allocated)."""
+    return check.whole_intervals(name, T, fs, tol=GRID_TOL, max_taps=max_taps)
+
+
+def window_length(T: Any) -> float:
+    """The window ``T`` in seconds: finite and ``> 0``."""
+    return check.real("T", T, low=0.0, low_open=True)
+
+
+def shape_exponent(name: str, value: Any) -> float:
+    """A real shape exponent in ``[0, MAX_EXPONENT]``."""
+    return check.real(name, value, low=0.0, high=MAX_EXPONENT)
+
+
+def _times_power_of_t(values: NDArray[Any], T: float, power: float, what: str) -> NDArray[Any]:
+    """``values * T**power`` without intermediate overflow; ``ValueError`` if the
+    product itself leaves the float64 range (``inf`` entries of ``values`` stay ``inf``)."""
+    log_scale = power * math.log(T)
+    mag = np.abs(values)
+    finite = np.isfinite(mag)
+    peak = float(np.max(mag, where=finite, initial=0.0))
+    if peak == 0.0:  # zeros (and infinities) keep their value
+        return np.array(values, copy=True)
+    top = log_scale + math.log(peak)
+    if top >= _LOG_FLOAT_MAX:
+        raise ValueError(f"{what} reaches 1e{top / math.log(10):.0f}, beyond the float64 "
+                         "range: use a shorter window T (or smaller exponents)")
+    if abs(log_scale) < _LOG_FLOAT_MAX:
+        return np.asarray(values * T ** power)
+    # huge values times a tiny scale or the reverse: combine in log space
+    positive = finite & (mag > 0)
+    unit = np.where(positive, values / np.where(positive, mag, 1.0), values)
+    log_mag = np.log(np.where(positive, mag, 1.0)) + log_scale
+    return np.asarray(np.where(positive, unit * np.exp(np.where(positive, log_mag, 0.0)),
+                               values))
 
 
 def quadrature_weights(n_intervals: int, rule: str) -> NDArray[np.float64]:
@@ -141,7 +185,7 @@ class ModulatingFunction(abc.ABC):
             Same shape as ``t``; real (complex for :class:`~modfunc.FMF`). Units:
             ``[g] / s^k``.
         """
-        k = check.integer("k", k, low=0)
+        k = check.integer("k", k, low=0, high=MAX_DERIVATIVE)
         tt = np.asarray(t, dtype=float)
         if tt.size and not np.all(np.isfinite(tt)):
             raise ValueError("t must be finite")
@@ -152,8 +196,9 @@ class ModulatingFunction(abc.ABC):
         flat = np.clip(tt, 0.0, self.T).ravel()
         u = flat / self.T
         v = (self.T - flat) / self.T
-        scale = self.T ** (self._homogeneity - k)
-        return np.asarray(scale * self._shape_derivative(k, u, v)).reshape(tt.shape)
+        shape = self._shape_derivative(k, u, v)
+        return _times_power_of_t(shape, self.T, self._homogeneity - k,
+                                 f"g^({k}) of {self.label}").reshape(tt.shape)
 
     def __call__(self, t: ArrayLike) -> NDArray[Any]:
         """``g(t)``; same as ``derivative(0, t)``."""
@@ -167,7 +212,8 @@ class ModulatingFunction(abc.ABC):
     def integral(self) -> complex | float:
         """``integral_0^T g(t) dt`` in closed form (complex for FMF)."""
         mass, _ = self._shape_moments()
-        value = self.T ** (self._homogeneity + 1) * mass
+        value = complex(_times_power_of_t(np.array([complex(mass)]), self.T,
+                                          self._homogeneity + 1, f"integral of {self.label}")[0])
         return value if self.is_complex else float(np.real(value))
 
     @property
@@ -179,13 +225,14 @@ class ModulatingFunction(abc.ABC):
         return float(self.T * np.real(first / mass))
 
     # --- realization ------------------------------------------------------------------
-    def n_intervals(self, fs: float) -> int:
-        """Window length in sampling intervals at ``fs`` Hz (``T * fs``, checked whole)."""
+    def n_intervals(self, fs: float, *, max_taps: int = check.MAX_TAPS) -> int:
+        """Window length in sampling intervals at ``fs`` Hz (``T * fs``, checked whole and
+        below ``max_taps``)."""
         fs = check.real("fs", fs, low=0.0, low_open=True)
-        return window_intervals(self.T, fs)
+        return window_intervals(self.T, fs, max_taps=check.tap_limit(max_taps))
 
     def _check_reduction_order(self, k: int) -> int:
-        k = check.integer("k", k, low=0)
+        k = check.integer("k", k, low=0, high=MAX_DERIVATIVE)
         if k > self.order:
             raise ValueError(
                 f"k={k} exceeds the modulating order K={self.order} of {self.label}: order "
@@ -193,14 +240,16 @@ class ModulatingFunction(abc.ABC):
                 f"0 <= k <= {self.order}")
         return k
 
-    def samples(self, k: int, fs: float, rule: Rule = "trapezoidal") -> NDArray[Any]:
+    def samples(self, k: int, fs: float, rule: Rule = "trapezoidal", *,
+                max_taps: int = check.MAX_TAPS) -> NDArray[Any]:
         """Quadrature weights times ``g^(k)`` on the window grid, **oldest sample first**.
 
         ``w[m] = c_m T g^(k)(m / fs)``, ``m = 0 .. N``, so that
         ``sum_m w[m] x(t_a + m / fs) ≈ integral_{t_a}^{t_a + T} g^(k)(t - t_a) x(t) dt``.
+        ``N + 1 <= max_taps`` (default ``10**7``).
         """
         k = self._check_reduction_order(k)
-        n_int = self.n_intervals(fs)
+        n_int = self.n_intervals(fs, max_taps=max_taps)
         c = quadrature_weights(n_int, rule)
         t = np.arange(n_int + 1) * (self.T / n_int)
         w = np.asarray(self.T * c * self.derivative(k, t))
@@ -230,15 +279,16 @@ class ModulatingFunction(abc.ABC):
         return np.asarray(w + q @ coef)
 
     def fir(self, k: int, fs: float, *, rule: Rule = "trapezoidal",
-            normalized: bool = False) -> FIRFilter:
+            normalized: bool = False, max_taps: int = check.MAX_TAPS) -> FIRFilter:
         """FIR filter of ``g^(k)`` on the sampling grid (see the module docstring).
 
         Parameters
         ----------
         k : int
-            Derivative of ``g`` sampled, ``0 <= k <= order``.
+            Derivative of ``g`` sampled, ``0 <= k <= min(order, 20)``.
         fs : float
-            Sampling rate in Hz; ``T * fs`` must be a whole number ``N``.
+            Sampling rate in Hz, finite and ``> 0``, ``|k log10(fs)| <= 150``; ``T * fs``
+            must be a whole number ``N`` with ``N + 1 <= max_taps``.
         rule : {"trapezoidal", "simpson", "exact"}, default "trapezoidal"
             Quadrature of the window integral (``"simpson"`` needs ``N`` even). Since
             ``g^(k)`` vanishes at both ends for ``k < K``, the trapezoidal rule there equals
@@ -251,6 +301,8 @@ class ModulatingFunction(abc.ABC):
             ``True``: taps times ``(-1)^k / integral g``, output the ``g``-weighted mean of
             ``x^(k)`` (a differentiator of order ``k``; not available when
             ``integral g = 0``).
+        max_taps : int, default 10**7
+            Largest tap count ``N + 1`` (checked before anything is allocated).
 
         Returns
         -------
@@ -268,14 +320,22 @@ class ModulatingFunction(abc.ABC):
         """
         k = self._check_reduction_order(k)
         fs = check.real("fs", fs, low=0.0, low_open=True)
+        check.scale_exponent("a derivative filter's moments scale as fs**k", "fs", fs, k)
         if not isinstance(normalized, bool):
             raise TypeError(f"normalized must be a bool, got {normalized!r}")
-        taps = self.samples(k, fs, rule)[::-1]
+        taps = self.samples(k, fs, rule, max_taps=max_taps)[::-1]
         if normalized:
             mass = self.integral()
             if mass == 0:
                 raise ValueError(f"normalized=True needs integral g != 0; {self.label} has "
-                                 "integral 0 over its window")
+                                 "integral 0 over its window (or one below the float64 "
+                                 "range)")
+            log_gain = float(np.log(np.max(np.abs(taps), initial=0.0) or 1.0) - np.log(abs(mass)))
+            if log_gain >= _LOG_FLOAT_MAX:
+                raise ValueError(f"normalized taps of {self.label} reach "
+                                 f"1e{log_gain / math.log(10):.0f}, beyond the float64 range "
+                                 "(integral g is tiny): use a longer window T or smaller "
+                                 "exponents")
             taps = taps * ((-1) ** k / mass)
         return FIRFilter(np.ascontiguousarray(taps), fs, k, self.T - self.centroid,
                          label=f"{self.label} g^({k}){' normalized' if normalized else ''}")

@@ -12,8 +12,11 @@ from numpy.typing import NDArray
 
 from jacobidiff import _validation as check
 
-from .base import ModulatingFunction
+from .base import MAX_MODULATING_ORDER, ModulatingFunction, window_length
 from .smf import exp_sine_power_derivative
+
+#: Largest ``|alpha * l|`` (rad): beyond it the phase has no significant digit left.
+MAX_PHASE = 1e12
 
 
 @dataclass(frozen=True)
@@ -23,14 +26,14 @@ class FMF(ModulatingFunction):
     Parameters
     ----------
     K : int
-        Modulating order, integer ``>= 0``.
+        Modulating order, integer, ``0 <= K <= 100``.
     l : float
-        Index of the function (real); with ``alpha`` it only sets the constant phase
-        ``exp(-j alpha l)``.
+        Index of the function (finite real); with ``alpha`` it only sets the constant
+        phase ``exp(-j alpha l)``, ``|alpha l| <= 1e12`` rad.
     alpha : float
-        Tuning parameter (real).
+        Tuning parameter (finite real).
     T : float
-        Window length in seconds, ``> 0``.
+        Window length in seconds, finite and ``> 0``.
 
     Notes
     -----
@@ -58,10 +61,16 @@ class FMF(ModulatingFunction):
     is_complex = True
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "K", check.integer("K", self.K, low=0))
+        object.__setattr__(self, "K", check.integer("K", self.K, low=0,
+                                                    high=MAX_MODULATING_ORDER))
         object.__setattr__(self, "l", check.real("l", self.l))
         object.__setattr__(self, "alpha", check.real("alpha", self.alpha))
-        object.__setattr__(self, "T", check.real("T", self.T, low=0.0, low_open=True))
+        phase = self.alpha * self.l
+        if not abs(phase) <= MAX_PHASE:
+            raise ValueError(f"alpha * l must be in [-{MAX_PHASE:g}, {MAX_PHASE:g}] rad (the "
+                             f"constant phase); got alpha={self.alpha!r}, l={self.l!r} "
+                             f"(alpha * l = {phase!r})")
+        object.__setattr__(self, "T", window_length(self.T))
 
     @property
     def order(self) -> int:

@@ -11,8 +11,12 @@ from numpy.typing import NDArray
 
 from jacobidiff import _validation as check
 
-from .base import ModulatingFunction
+from .base import MAX_MODULATING_ORDER, ModulatingFunction, window_length
 from .smf import exp_sine_power_derivative
+
+#: Largest ``|l|`` (harmonic index) of an HMF: beyond it the harmonics cannot be sampled
+#: on any practical window anyway.
+MAX_HARMONIC = 10**6
 
 
 @dataclass(frozen=True)
@@ -24,12 +28,12 @@ class HMF(ModulatingFunction):
     Parameters
     ----------
     n : int
-        Modulating order, integer ``>= 0``.
+        Modulating order, integer, ``0 <= n <= 100``.
     l : int
-        Integer shift of the harmonics (any sign); the harmonics used are
+        Integer shift of the harmonics, ``|l| <= 10**6``; the harmonics used are
         ``l, l + 1, .., l + n`` times ``1/T``.
     T : float
-        Window length in seconds, ``> 0``.
+        Window length in seconds, finite and ``> 0``.
 
     Notes
     -----
@@ -52,9 +56,11 @@ class HMF(ModulatingFunction):
     T: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "n", check.integer("n", self.n, low=0))
-        object.__setattr__(self, "l", check.integer("l", self.l))
-        object.__setattr__(self, "T", check.real("T", self.T, low=0.0, low_open=True))
+        object.__setattr__(self, "n", check.integer("n", self.n, low=0,
+                                                    high=MAX_MODULATING_ORDER))
+        object.__setattr__(self, "l", check.integer("l", self.l, low=-MAX_HARMONIC,
+                                                    high=MAX_HARMONIC))
+        object.__setattr__(self, "T", window_length(self.T))
 
     @property
     def order(self) -> int:

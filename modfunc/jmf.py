@@ -12,7 +12,15 @@ from scipy import special
 
 from jacobidiff import _validation as check
 
-from .base import ModulatingFunction, falling, positive_power, power_sum
+from .base import (
+    MAX_EXPONENT,
+    ModulatingFunction,
+    falling,
+    positive_power,
+    power_sum,
+    shape_exponent,
+    window_length,
+)
 from .smf import modulating_order_of_power
 
 
@@ -43,11 +51,12 @@ class JMF(ModulatingFunction):
     Parameters
     ----------
     l1 : float
-        Exponent at the oldest end (``t = 0``), real ``>= 0``.
+        Exponent at the oldest end (``t = 0``), real, ``0 <= l1 <= 1000``.
     l2 : float
-        Exponent at the newest end (``t = T``), real ``>= 0``.
+        Exponent at the newest end (``t = T``), real, ``0 <= l2 <= 1000``.
     T : float
-        Window length in seconds, ``> 0``.
+        Window length in seconds, finite and ``> 0``. Values ``g ~ T^(l1 + l2)`` must
+        stay within the float64 range, else evaluation raises ``ValueError``.
 
     Notes
     -----
@@ -74,9 +83,9 @@ class JMF(ModulatingFunction):
     T: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "l1", check.real("l1", self.l1, low=0.0))
-        object.__setattr__(self, "l2", check.real("l2", self.l2, low=0.0))
-        object.__setattr__(self, "T", check.real("T", self.T, low=0.0, low_open=True))
+        object.__setattr__(self, "l1", shape_exponent("l1", self.l1))
+        object.__setattr__(self, "l2", shape_exponent("l2", self.l2))
+        object.__setattr__(self, "T", window_length(self.T))
 
     @property
     def order(self) -> int:
@@ -115,11 +124,12 @@ class NormalizedJMF(ModulatingFunction):
     Parameters
     ----------
     l : int
-        Exponent ``>= 0`` (integer: ``(s - T)^(l + k)`` is real only for integer powers).
+        Exponent, ``0 <= l <= 1000`` (integer: ``(s - T)^(l + k)`` is real only for
+        integer powers).
     k : int
-        Extra power at the newest end, ``>= 0`` (the source uses 0, 1, 2).
+        Extra power at the newest end, ``0 <= k <= 1000 - l`` (the source uses 0, 1, 2).
     T : float
-        Window length in seconds, ``> 0``.
+        Window length in seconds, finite and ``> 0``.
 
     Notes
     -----
@@ -138,9 +148,10 @@ class NormalizedJMF(ModulatingFunction):
     T: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "l", check.integer("l", self.l, low=0))
-        object.__setattr__(self, "k", check.integer("k", self.k, low=0))
-        object.__setattr__(self, "T", check.real("T", self.T, low=0.0, low_open=True))
+        object.__setattr__(self, "l", check.integer("l", self.l, low=0, high=int(MAX_EXPONENT)))
+        object.__setattr__(self, "k", check.integer("k", self.k, low=0,
+                                                    high=int(MAX_EXPONENT) - self.l))
+        object.__setattr__(self, "T", window_length(self.T))
 
     @property
     def order(self) -> int:

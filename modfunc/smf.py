@@ -10,9 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import special
 
-from jacobidiff import _validation as check
-
-from .base import ModulatingFunction, power_sum
+from .base import ModulatingFunction, power_sum, shape_exponent, window_length
 
 
 def _sine_power_coefficients(power: float, k: int) -> list[float]:
@@ -69,9 +67,9 @@ class SMF(ModulatingFunction):
     Parameters
     ----------
     l : float
-        Exponent, real ``l >= 0``.
+        Exponent, real, ``0 <= l <= 1000``.
     T : float
-        Window length in seconds, ``> 0``.
+        Window length in seconds, finite and ``> 0``.
 
     Notes
     -----
@@ -98,8 +96,8 @@ class SMF(ModulatingFunction):
     T: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "l", check.real("l", self.l, low=0.0))
-        object.__setattr__(self, "T", check.real("T", self.T, low=0.0, low_open=True))
+        object.__setattr__(self, "l", shape_exponent("l", self.l))
+        object.__setattr__(self, "T", window_length(self.T))
 
     @property
     def order(self) -> int:
