@@ -33,12 +33,14 @@ def test_noise_floor_of_white_noise(sigma: float, seed: int) -> None:
 def test_band_edge_of_sines_ignores_a_tone_far_above() -> None:
     rng = np.random.default_rng(1)
     t = np.arange(4000) / FS
-    x = _sines((4.0, 9.0, 15.0)) + 0.2 * np.sin(2 * np.pi * 200 * t) + rng.uniform(-.3, .3, t.size)
+    x = (_sines((4.0, 9.0, 15.0)) + 0.2 * np.sin(2 * np.pi * 200 * t)
+         + rng.uniform(-.3, .3, t.size))
     b = estimate_band(x, FS)
     assert 15.0 <= b.edge <= 15.0 + 5 * FS / 1024  # the Hann window leaks a few bins
     assert 15.0 < b.cutoff < 40.0
     # the same tone within two octaves of the band belongs to it
-    near = _sines((4.0, 9.0, 15.0)) + 0.2 * np.sin(2 * np.pi * 50 * t) + rng.uniform(-.3, .3, t.size)
+    near = (_sines((4.0, 9.0, 15.0)) + 0.2 * np.sin(2 * np.pi * 50 * t)
+            + rng.uniform(-.3, .3, t.size))
     assert estimate_band(near, FS).edge >= 50.0
 
 
