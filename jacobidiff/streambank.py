@@ -3,7 +3,8 @@
 A control loop that needs, say, position, velocity and acceleration of 7 joints at every
 sample pushes one vector of 7 numbers into a :class:`StreamBank` and gets back the three
 estimates of every joint, all referring to the same instant. The filters are stacked into
-one matrix over a shared doubled ring buffer (SPEC §12), so one push costs one small
+one matrix over a shared doubled ring buffer (:class:`~jacobidiff.streaming.DoubledRing`,
+SPEC §12), so one push costs one small
 matrix product whatever the number of filters.
 
 Alignment. Filter ``f`` (causal realization) estimates the instant ``lag_f = lead_f +
@@ -33,6 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _validation as check
 from .filters import FIRFilter
+from .streaming import DoubledRing
 
 Fractional = Literal["error", "nearest", "linear"]
 FRACTIONAL_MODES: tuple[str, ...] = ("error", "nearest", "linear")
@@ -241,8 +243,7 @@ class StreamBank:
     # --- state ------------------------------------------------------------------------
     def reset(self) -> None:
         """Forget every sample (NaN outputs until the windows fill again)."""
-        self._ring = np.zeros((2 * self._length, self._width))
-        self._slot = 0
+        self._ring = DoubledRing(self._length, (self._width,))
         self._count = 0
         self._history = 0  # valid samples in the window (at most ntaps)
 
@@ -252,9 +253,7 @@ class StreamBank:
         Every filter then has a complete window, so the next push returns no NaN (the
         derivatives of a signal at rest are zero). The sample count is unchanged.
         """
-        x = self._sample(sample)
-        self._ring[...] = x
-        self._slot = 0
+        self._ring.fill(self._sample(sample))
         self._history = self._length
 
     def push(self, sample: ArrayLike) -> AlignedEstimates:
@@ -271,17 +270,10 @@ class StreamBank:
         if not (self._vector and type(x) is np.ndarray and x.dtype is _F64
                 and x.shape == self._shape and np.isfinite(x).all()):
             x = self._sample(sample)  # converts, or raises naming the problem
-        n = self._length
-        s = self._slot
         ring = self._ring
-        ring[s] = x
-        ring[s + n] = x
-        s += 1
-        if s == n:
-            s = 0
-        self._slot = s
-        values = self._matrix.dot(ring[s:s + n]).reshape(self._out_shape)
-        if self._history < n:
+        ring.append(x)
+        values = self._matrix.dot(ring.window).reshape(self._out_shape)
+        if self._history < self._length:
             self._history += 1
             values[self._need > self._history] = np.nan
         self._count += 1

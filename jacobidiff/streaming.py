@@ -11,6 +11,7 @@ rounding).
 
 from __future__ import annotations
 
+import math
 import numbers
 from typing import TYPE_CHECKING, Any, overload
 
@@ -269,6 +270,15 @@ class FIRStream:
 
     def _push_chunk(self, chunk: ArrayLike) -> NDArray[Any]:
         axis = self._axis
+        if (self._fast and isinstance(chunk, np.ndarray) and chunk.ndim == 1
+                and chunk.size <= _LOOP_MAX_SAMPLES and chunk.dtype == np.float64):
+            # a few samples of a real single-channel signal: the scalar path, one by one
+            values = chunk.tolist()
+            if all(map(math.isfinite, values)):  # else the full check below raises
+                n0 = self._seen
+                c = np.array([self.push(v) for v in values], dtype=self._rtaps.dtype)
+                skip = max(0, min(len(values), self._fir.lead - n0))
+                return c[skip:] if skip else c
         arr: NDArray[Any]
         if (isinstance(chunk, np.ndarray) and chunk.dtype == np.float64
                 and -chunk.ndim <= axis < chunk.ndim and np.isfinite(chunk).all()):
