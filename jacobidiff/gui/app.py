@@ -255,8 +255,10 @@ class Designer:
                            label="spec JSON", css_classes=["jd-download-spec"]),
             w.FileDownload(callback=self._download("python"), filename="design.py",
                            label="Python", css_classes=["jd-download-python"]),
-            w.FileDownload(callback=self._download("header"), filename="design.h",
+            w.FileDownload(callback=self._download("header"), filename="jd_filter.h",
                            label="C header", css_classes=["jd-download-header"]),
+            w.FileDownload(callback=self._download("source"), filename="jd_filter.c",
+                           label="C source", css_classes=["jd-download-source"]),
             w.FileDownload(callback=self._download("png"), filename="bode.png",
                            label="PNG", css_classes=["jd-download-png"]),
             w.FileDownload(callback=self._download("svg"), filename="bode.svg",
@@ -287,6 +289,8 @@ class Designer:
                 return io.StringIO(model.python_snippet(r))
             if what == "header":
                 return io.StringIO(_text(model.c_header, r))
+            if what == "source":
+                return io.StringIO(_text(model.c_source, r))
             return io.BytesIO(model.figure_bytes([r.filter, *self.overlays], what))
 
         return content
@@ -314,6 +318,8 @@ class Designer:
             columns, ranking = model.runners_up(r)
         except (ValueError, TypeError) as exc:
             field = getattr(exc, "field", None) or model.field_of_error(str(exc))
+            if field in model.WINDOW_MODES:  # the window is set by one control at a time
+                field = self.state.window
             self._show_error(field, str(exc))
             return
         self.realized, self.overlays = r, overlays

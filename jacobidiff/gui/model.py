@@ -112,9 +112,10 @@ class SettingsError(ValueError):
 def field_of_error(message: str) -> str:
     """The control a library error message is about (``""`` if none can be told).
 
-    The library's messages start with the parameter's name (``"kappa must be in (-1, inf),
-    got -2.0"``, ``"T=0.123 s is not a whole number ..."``, ``"cutoff 60 Hz is too high
-    ..."``).
+    The library's messages name the parameter first (``"kappa must be in (-1, inf), got
+    -2.0"``, ``"T=0.123 s is not a whole number ..."``, ``"cutoff 60 Hz is too high ..."``,
+    ``"... an even number of sampling intervals ..., got N=21 (T=0.21 s)"``): the field
+    named earliest in the message.
 
     Examples
     --------
@@ -122,14 +123,12 @@ def field_of_error(message: str) -> str:
     'kappa'
     >>> field_of_error("T=0.0123 s is not a whole number of sampling periods")
     'T'
+    >>> field_of_error("a central differentiator needs an even number, got N=21 (T=0.21 s)")
+    'N'
     """
-    m = re.match(r"\s*([A-Za-z_]+)", message)
-    if m and m.group(1) in FIELDS:
-        return m.group(1)
-    for name in FIELDS:
-        if re.search(rf"\b{name}\b", message):
-            return name
-    return ""
+    hits = [(m.start(), name) for name in FIELDS
+             for m in [re.search(rf"(?<![A-Za-z_]){name}(?![A-Za-z_])", message)] if m]
+    return min(hits)[1] if hits else ""
 
 
 def parse_xi(text: str) -> float | Literal["optimal"]:
@@ -472,11 +471,20 @@ def python_snippet(r: Realized) -> str:
 
 
 def c_header(r: Realized) -> str:
-    """The C99 header of the filter from :func:`jacobidiff.export.export_filter`."""
+    """The C99 header ``jd_filter.h`` from :func:`jacobidiff.export.export_filter`."""
+    return _c_file(r, ".h")
+
+
+def c_source(r: Realized) -> str:
+    """The C99 source ``jd_filter.c`` (the taps and the filter functions)."""
+    return _c_file(r, ".c")
+
+
+def _c_file(r: Realized, suffix: str) -> str:
     from ..export import export_filter
 
     files = export_filter(r.filter, "c").files
-    return "".join(str(v) for k, v in files.items() if k.endswith(".h"))
+    return "".join(str(v) for k, v in files.items() if k.endswith(suffix))
 
 
 def figure_bytes(filters: Sequence[Filter], fmt: str) -> bytes:
