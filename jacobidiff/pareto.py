@@ -6,8 +6,9 @@ causal designs: ``xi`` at the optimal root) is given the window that puts its re
 
 * ``noise_l2`` — ``sqrt(sum h_k^2)``, the gain on white noise (units ``s^-n``);
 * ``delay`` — ``T xi`` in seconds (0 for central designs);
-* ``-attenuation`` — the attenuation is the smallest distance (dB) between ``A(0+)`` and
-  the normalized amplitude ``|H(f)| / (2 pi f)^n`` on ``[stopband, fs/2]``;
+* ``-attenuation`` — the attenuation is ``-20 log10`` of the largest normalized amplitude
+  ``|H(f)| / (2 pi f)^n`` on ``[stopband, fs/2]`` (``A(0+) = 1`` for exact taps), as
+  ``design(min_attenuation=...)`` measures it (:func:`jacobidiff.autodesign.attenuation_db`);
 * ``ntaps`` — the window length (edges, short records, cost per sample).
 
 A candidate is *dominated* when another is at least as good on all four and better on one;
@@ -133,8 +134,9 @@ def _make(kind: str, order: int, kappa: float, mu: float, q: int,
 
 def _realize(kind: str, order: int, kappa: float, mu: float, q: int, target: float,
              fs: float, samples: int | None, stopband: float) -> ParetoPoint | None:
+    from .autodesign import attenuation_db, fast_taps
     from .cutoff import cutoff
-    from .metrics import stopband_max_db
+    from .filters import FIRFilter
     from .tuning import _cutoff_constant
 
     step = 2 if kind == "central" else 1
@@ -148,7 +150,11 @@ def _realize(kind: str, order: int, kappa: float, mu: float, q: int, target: flo
         if samples is not None and N + 1 > samples:
             return None
         try:
-            filt = _make(kind, order, kappa, mu, q, N).fir(fs, "exact")
+            # the exact-rule taps of the design at N, without building the design's fit
+            h, lag = fast_taps(kind, order, kappa, mu, q, "optimal", N, fs)
+            lead = N // 2 if kind == "central" else 0
+            filt = FIRFilter(h, fs, order, (lag - lead) / fs, lead=lead,
+                             exactness_degree=probe.exactness_degree)
             fc = cutoff(filt)
         except ValueError:
             return None
@@ -158,8 +164,8 @@ def _realize(kind: str, order: int, kappa: float, mu: float, q: int, target: flo
         N = better
     if filt is None or not math.isfinite(fc) or abs(fc - target) > 0.1 * target:
         return None
-    worst = stopband_max_db(filt, stopband / 2.0)
-    attenuation = -worst if math.isfinite(worst) else math.nan
+    attenuation = attenuation_db(filt.taps, fs, order, stopband)
+    attenuation = attenuation if math.isfinite(attenuation) else math.nan
     h = filt.taps
     return ParetoPoint(kind=kind, kappa=kappa, mu=mu, q=q, xi=filt.lag_samples / N,
                        N=N, ntaps=filt.ntaps, cutoff=fc, delay=filt.delay,
