@@ -54,7 +54,7 @@ class AlignedEstimates(NamedTuple):
         The instant (s) every estimate refers to: ``t_j - delay`` for the push of the
         sample taken at ``t_j = t0 + j / fs`` (plus ``offsets[f]`` for filter ``f`` when
         the bank was built with ``fractional="nearest"``).
-    values : ndarray, shape (n_filters, *channels)
+    values : ndarray of shape ``(n_filters, *channels)``
         ``values[f]`` is filter ``f``'s estimate for every channel; NaN while that
         filter's (delayed) window is incomplete.
     """
