@@ -88,6 +88,11 @@ class DistributedExecutor:
         return f"{self._label} ({self.n_workers} workers)"
 
     @property
+    def address(self) -> str:
+        """``tcp://HOST:PORT`` of the scheduler (another process may connect to it)."""
+        return str(self._client.scheduler.address)
+
+    @property
     def n_workers(self) -> int:
         """Workers currently connected to the scheduler."""
         return len(self._client.scheduler_info(n_workers=-1)["workers"])
@@ -137,8 +142,8 @@ def check_scheduler(scheduler: str) -> str:
 
 
 @contextmanager
-def open_executor(scheduler: str = "serial", *, n_workers: int | None = None
-                  ) -> Iterator[Executor]:
+def open_executor(scheduler: str = "serial", *, n_workers: int | None = None,
+                  connect_timeout: float = 10.0) -> Iterator[Executor]:
     """An :class:`Executor` for ``scheduler``, closed (with its cluster) on exit.
 
     Parameters
@@ -150,6 +155,8 @@ def open_executor(scheduler: str = "serial", *, n_workers: int | None = None
         ``dask scheduler`` and ``dask worker tcp://HOST:PORT``).
     n_workers : int, optional
         Workers of a ``local`` cluster, in ``[1, 256]`` (default: :func:`local_workers`).
+    connect_timeout : float
+        Seconds to wait for the scheduler at ``tcp://HOST:PORT``, in ``(0, 3600]``.
 
     Raises
     ------
@@ -159,7 +166,7 @@ def open_executor(scheduler: str = "serial", *, n_workers: int | None = None
         ``local`` or ``tcp://`` without dask.distributed installed (``pip install
         'jacobidiff[dask]'``).
     OSError
-        No scheduler answers at the address (after distributed's connect timeout).
+        No scheduler answers at the address within ``connect_timeout``.
 
     Examples
     --------
@@ -171,6 +178,8 @@ def open_executor(scheduler: str = "serial", *, n_workers: int | None = None
     if n_workers is not None and (isinstance(n_workers, bool) or not isinstance(n_workers, int)
                                   or not 1 <= n_workers <= 256):
         raise ValueError(f"n_workers must be an integer in [1, 256], got {n_workers!r}")
+    if not (isinstance(connect_timeout, (int, float)) and 0 < connect_timeout <= 3600):
+        raise ValueError(f"connect_timeout must be in (0, 3600] s, got {connect_timeout!r}")
     if scheduler == "serial":
         yield SerialExecutor()
         return
@@ -180,13 +189,17 @@ def open_executor(scheduler: str = "serial", *, n_workers: int | None = None
         raise ImportError(f"scheduler {scheduler!r} needs dask.distributed (pip install "
                           f"'jacobidiff[dask]'): {exc}") from None
     if scheduler == "local":
+        # dashboard off; the scheduler's small HTTP server on a free port of 127.0.0.1
+        # (its default, 8787, may be taken by another cluster)
         with LocalCluster(n_workers=n_workers or local_workers(), threads_per_worker=1,
-                          processes=True, host="127.0.0.1", dashboard_address=None) as cluster, \
+                          processes=True, host="127.0.0.1", dashboard_address=None,
+                          scheduler_kwargs={"dashboard": False,
+                                            "dashboard_address": "127.0.0.1:0"}) as cluster, \
                 Client(cluster) as client:
             yield DistributedExecutor(client, "local")
         return
     try:
-        client = Client(scheduler, timeout="10s")
+        client = Client(scheduler, timeout=f"{connect_timeout}s")
     except (OSError, TimeoutError) as exc:
         raise OSError(f"no dask scheduler answers at {scheduler} ({type(exc).__name__})"
                       ) from None

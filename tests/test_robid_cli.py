@@ -500,7 +500,7 @@ def test_csv_columns_read_back_exactly(names: list[str], rows: int,
                                        data: st.DataObject) -> None:
     import tempfile
 
-    from robid.cli import _read_columns
+    from robid.cli._common import read_columns
 
     values = np.array(data.draw(st.lists(
         st.lists(st.floats(allow_nan=False, allow_infinity=False, width=64),
@@ -509,7 +509,7 @@ def test_csv_columns_read_back_exactly(names: list[str], rows: int,
         path = Path(tmp) / "c.csv"
         np.savetxt(path, values.reshape(rows, len(names)), delimiter=",",
                    header=",".join(names), comments="", fmt="%.17g")
-        cols = _read_columns(path)
+        cols = read_columns(path)
     assert list(cols) == names
     for j, name in enumerate(names):
         np.testing.assert_array_equal(cols[name], values.reshape(rows, len(names))[:, j])
