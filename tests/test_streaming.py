@@ -227,6 +227,36 @@ def test_bank_on_a_common_grid_equals_shifted_batch_outputs(channels: tuple[int,
     np.testing.assert_allclose(t, 2.0 + np.arange(200) / fs - bank.delay, rtol=0, atol=1e-12)
 
 
+@settings(max_examples=30, deadline=None)
+@given(spec=st.lists(st.tuples(st.integers(1, 40), st.integers(0, 39), st.integers(-5, 30)),
+                     min_size=1, max_size=4),
+       channels=st.sampled_from([(), (3,), (2, 2)]), seed=st.integers(0, 1000))
+def test_bank_equals_each_filter_delayed_by_its_shift(spec: list[tuple[int, int, int]],
+                                                      channels: tuple[int, ...], seed: int
+                                                      ) -> None:
+    """Random taps, leads and whole-sample delays: push j of row f is apply()[j - back_f]."""
+    rng = np.random.default_rng(seed)
+    fs = 50.0
+    fl = [FIRFilter(rng.standard_normal(n), fs, order=0, delay=d / fs, lead=min(lead, n - 1))
+          for n, lead, d in spec]
+    bank = StreamBank(fl, channels=channels)
+    x = rng.standard_normal((120, *channels))
+    got = np.array([bank.push(v).values for v in x])
+    for fi, (f, shift) in enumerate(zip(fl, bank.shifts, strict=True)):
+        assert shift >= 0 and f.lag_samples + shift == pytest.approx(bank.delay_samples)
+        y = np.moveaxis(f.apply(np.moveaxis(x, 0, -1)), -1, 0)
+        back = f.lead + shift
+        want = np.full_like(y, np.nan)
+        want[back:] = y[:y.shape[0] - back]
+        # the stream is causal: the last `lead` batch outputs have no window yet, but the
+        # bank's rows are defined wherever the delayed causal window is complete
+        ok = np.isfinite(want)
+        assert _close(np.where(ok, got[:, fi], np.nan), want)
+        finite = np.isfinite(got[:, fi].reshape(120, -1))
+        valid = np.arange(120) >= f.ntaps - 1 + shift   # the row's own window is complete
+        assert np.array_equal(finite, np.broadcast_to(valid[:, None], finite.shape))
+
+
 @pytest.mark.parametrize("fractional", ["nearest", "linear"])
 def test_bank_fractional_alignment(fractional: str) -> None:
     """Causal Jacobi filters at optimal xi have fractional delays (the robid set)."""
