@@ -57,11 +57,11 @@ if TYPE_CHECKING:
     from .designs import _JacobiBase
 
 #: Reference window (sampling intervals) of the normalized family profiles.
-N_REF = 512
+N_REF = 256
 #: Frequency grid of the profiles: ``PROFILE_GRID`` points per reference sampling rate.
-PROFILE_GRID = 8192
+PROFILE_GRID = 4096
 #: Families realized exactly at the user's rate after screening.
-FINALISTS = 8
+FINALISTS = 6
 #: Largest window considered (sampling intervals) when the record length is not given.
 N_LIMIT = 100_000
 #: Default grids.
@@ -291,6 +291,8 @@ def families(req: Request) -> list[Family]:
     else:
         pairs = [(k, m) for k in req.kappas for m in req.kappas]
     xi: float | str = "optimal" if req.xi is None or req.kind == "central" else req.xi
+    if req.kind == "causal" and req.xi is None and req.minimize == "delay":
+        xi = 0.0  # a free xi minimizing the delay: the delay-free estimators
     out: list[Family] = []
     seen: set[tuple[float, float, int, float]] = set()
     for k, m in pairs:
@@ -322,61 +324,126 @@ def _window_limits(req: Request, degree: int) -> tuple[int, int]:
     return n_min, n_max
 
 
+@dataclass(frozen=True)
+class _Stack:
+    """Profiles of a list of families as arrays (rows: families), for vectorized screening."""
+
+    fams: tuple[Family, ...]
+    nu: NDArray[np.float64]
+    err2: NDArray[np.float64]
+    gain2: NDArray[np.float64]
+    nu_c: NDArray[np.float64]
+    l2sq: NDArray[np.float64]
+    l1: NDArray[np.float64]
+    xi: NDArray[np.float64]
+    degree: NDArray[np.int64]
+
+
+#: Subsampling of the profile grid used by the screening integrals.
+_SCREEN_STRIDE = 2
+
+
+@functools.lru_cache(maxsize=64)
+def _stack(kind: str, order: int, fams: tuple[Family, ...]) -> _Stack:
+    profs = [(fam, profile(kind, order, *fam)) for fam in fams]
+    ok = [(fam, p) for fam, p in profs if p is not None]
+    stride = _SCREEN_STRIDE
+    if not ok:
+        empty = np.zeros(0)
+        return _Stack((), empty, np.zeros((0, 0)), np.zeros((0, 0)), empty, empty, empty, empty,
+                      np.zeros(0, dtype=np.int64))
+    nu = ok[0][1].nu[::stride]
+    return _Stack(fams=tuple(f for f, _ in ok), nu=nu,
+                  err2=np.stack([p.err2[::stride] for _, p in ok]),
+                  gain2=np.stack([p.gain2[::stride] for _, p in ok]),
+                  nu_c=np.array([p.nu_c for _, p in ok]),
+                  l2sq=np.array([p.l2sq for _, p in ok]),
+                  l1=np.array([p.l1 for _, p in ok]),
+                  xi=np.array([p.xi for _, p in ok]),
+                  degree=np.array([p.degree for _, p in ok], dtype=np.int64))
+
+
 def _screen(req: Request, fams: Sequence[Family]) -> list[tuple[float, Family]]:
-    """Predicted objective of every family from its profile (lower is better)."""
-    scored: list[tuple[float, Family]] = []
-    for fam in fams:
-        prof = profile(req.kind, req.order, *fam)
-        if prof is None:
-            continue
-        n_min, n_max = _window_limits(req, prof.degree)
-        if n_max < n_min:
-            continue
-        N = _snap(prof.nu_c * req.fs / req.target, req, n_min, n_max)
-        T = N / req.fs
-        score = _proxy(req, prof, T, N)
-        penalty = 0.0
-        if req.max_delay is not None and req.kind == "causal" and prof.xi * T > req.max_delay:
-            penalty += 1.0
-        fc = prof.nu_c / T
-        if abs(math.log(fc / req.target)) > math.log1p(CUTOFF_SLACK):
-            penalty += 2.0 + abs(math.log(fc / req.target))
-        scored.append((penalty * 1e300 if penalty else score, fam))
-    scored.sort(key=lambda s: s[0])
-    return scored
+    """Predicted objective of every family from its profile (lower is better).
+
+    Families whose predicted window misses the target cutoff by more than
+    :data:`CUTOFF_SLACK` or breaks ``max_delay`` / ``min_attenuation`` are ranked after
+    all the others (by how much they miss), so the finalists are feasible when possible.
+    """
+    st = _stack(req.kind, req.order, tuple(fams))
+    if not st.fams:
+        return []
+    step = req.step
+    n_min = np.maximum(1, st.degree + 2 * len(req.reject))
+    n_min = n_min + (-n_min) % step
+    n_max = N_LIMIT if req.samples is None else req.samples - 1
+    n_max -= n_max % step
+    N = np.floor(st.nu_c * req.fs / req.target / step + 0.5) * step
+    N = np.clip(N, n_min, max(n_max, 1)).astype(float)
+    valid = n_min <= n_max
+    T = N / req.fs
+    score = _proxy(req, st, T, N)
+    fc = st.nu_c / T
+    miss = np.abs(np.log(fc / req.target))
+    penalty = np.where(miss > math.log1p(CUTOFF_SLACK), 4.0 + miss, 0.0)
+    if req.max_delay is not None and req.kind == "causal":
+        over = st.xi * T - req.max_delay
+        penalty += np.where(over > 0, 1.0 + over / max(req.max_delay, 1.0 / req.fs), 0.0)
+    if req.min_attenuation is not None:
+        short = req.min_attenuation - _proxy_attenuation(req, st, T)
+        penalty += np.where(short > 0, 1.0 + short / 100.0, 0.0)
+    order = np.lexsort((score, penalty, ~valid))
+    return [(float(penalty[i] * 1e30 + score[i]) if penalty[i] else float(score[i]),
+             st.fams[i]) for i in order if valid[i]]
 
 
-def _proxy(req: Request, prof: Profile, T: float, N: int) -> float:
+def _proxy_attenuation(req: Request, st: _Stack, T: NDArray[np.float64]) -> NDArray[np.float64]:
+    edge = req.stopband if req.stopband is not None else 2.0 * req.target
+    nu = st.nu[None, :]
+    band = (nu >= edge * T[:, None]) & (nu <= req.fs * T[:, None] / 2.0)
+    with np.errstate(divide="ignore"):
+        amp2 = st.gain2 / np.maximum(2 * np.pi * nu, 1e-300) ** (2 * req.order)
+    peak = np.max(np.where(band, amp2, 0.0), axis=1)
+    with np.errstate(divide="ignore"):
+        return np.asarray(np.where(peak > 0, -10.0 * np.log10(np.maximum(peak, 1e-300)),
+                                   np.inf))
+
+
+def _proxy(req: Request, st: _Stack, T: NDArray[np.float64],
+           N: NDArray[np.float64]) -> NDArray[np.float64]:
     n = req.order
     scale = T ** (-2 * n)
+    white_gain = scale * st.l2sq * N_REF / N
     if req.minimize == "noise_l2":
-        return scale * prof.l2sq * N_REF / N
+        return np.asarray(white_gain)
     if req.minimize == "noise_l1":
-        return T ** (-n) * prof.l1
+        return np.asarray(T ** (-n) * st.l1)
     if req.minimize == "delay":
-        return prof.xi * T + 1e-9 * scale * prof.l2sq * N_REF / N
+        return np.asarray(st.xi * T + 1e-9 * white_gain / np.max(white_gain))
     if req.minimize == "attenuation":
-        edge = req.stopband if req.stopband is not None else 2.0 * req.target
-        sel = prof.nu >= edge * T
-        if not np.any(sel):
-            return 0.0
-        amp2 = prof.gain2[sel] / (2 * np.pi * prof.nu[sel]) ** (2 * n)
-        return float(np.max(amp2))
+        return -_proxy_attenuation(req, st, T)
     # mse
-    nyq = min(req.fs * T / 2.0, float(prof.nu[-1]))
-    sel = prof.nu <= nyq
-    nu = prof.nu[sel]
-    f = nu / T
-    total = req.noise.white * scale * prof.l2sq * N_REF / N
-    sig_density = req.signal.psd(f, req.fs)
-    total += scale / T * float(np.trapezoid(prof.err2[sel] * sig_density, nu))
+    nu = st.nu
+    dnu = float(nu[1] - nu[0])
+    inside = nu[None, :] <= (req.fs * T / 2.0)[:, None]
+    f = nu[None, :] / T[:, None]
+    total = req.noise.white * white_gain
+    sig = np.where(inside, req.signal.psd(f, req.fs), 0.0)
+    total = total + scale / T * dnu * np.sum(st.err2 * sig, axis=1)
     if req.noise.density is not None:
-        total += scale / T * float(np.trapezoid(prof.gain2[sel] * req.noise.coloured(f), nu))
-    for spec, curve in ((req.signal, prof.err2), (req.noise, prof.gain2)):
+        col = np.where(inside, req.noise.coloured(f), 0.0)
+        total = total + scale / T * dnu * np.sum(st.gain2 * col, axis=1)
+    for spec, curve in ((req.signal, st.err2), (req.noise, st.gain2)):
         for fl, power in spec.lines:
-            if fl <= req.fs / 2:
-                total += scale * power * float(np.interp(fl * T, prof.nu, curve))
-    return total
+            if fl > req.fs / 2:
+                continue
+            pos = np.clip(fl * T / dnu, 0, nu.size - 1.000001)
+            i = pos.astype(int)
+            w = pos - i
+            rows = np.arange(curve.shape[0])
+            val = curve[rows, i] * (1 - w) + curve[rows, np.minimum(i + 1, nu.size - 1)] * w
+            total = total + scale * power * val
+    return np.asarray(total)
 
 
 # --- exact evaluation -------------------------------------------------------------------
@@ -398,6 +465,7 @@ class _Evaluator:
         self._cache: dict[tuple[Family, int], tuple[NDArray[np.float64], float, float]] = {}
 
     def realize(self, fam: Family, N: int) -> tuple[NDArray[np.float64], float, float]:
+        """``(taps, lag, cutoff)`` of a family at window ``N`` (cached)."""
         key = (fam, N)
         if key not in self._cache:
             req = self.req
@@ -406,7 +474,9 @@ class _Evaluator:
             else:
                 filt = _design(req.kind, req.order, *fam, N).fir(req.fs, req.rule)  # type: ignore[arg-type]
                 taps, lag = np.asarray(filt.taps), filt.lag_samples
-            self._cache[key] = (taps, lag, _cutoff_of(taps, lag, req))
+            prof = profile(req.kind, req.order, *fam)
+            hint = prof.nu_c * req.fs / N if prof is not None else None
+            self._cache[key] = (taps, lag, _cutoff_of(taps, lag, req, hint))
         return self._cache[key]
 
     def tune(self, fam: Family, prof: Profile) -> _Realized | None:
@@ -428,13 +498,14 @@ class _Evaluator:
                 if guess == N:
                     break
                 N, fc = guess, self.realize(fam, guess)[2]
-            # closest of N and its neighbours
+            # the cutoff falls as N grows: only the neighbour on the target's side can be closer
             best_n, best_fc = N, fc
-            for cand in (N - step, N + step):
-                if lo <= cand <= hi:
-                    c = self.realize(fam, cand)[2]
-                    if abs(math.log(c / req.target)) < abs(math.log(best_fc / req.target)):
-                        best_n, best_fc = cand, c
+            side = N + step if fc > req.target else N - step
+            if lo <= side <= hi and math.isfinite(fc):
+                c = self.realize(fam, side)[2]
+                if math.isfinite(c) and (abs(math.log(c / req.target))
+                                         < abs(math.log(fc / req.target))):
+                    best_n, best_fc = side, c
         except (ValueError, np.linalg.LinAlgError):
             return None
         if not math.isfinite(best_fc):
@@ -455,16 +526,64 @@ def _reaches(fc: float, target: float, N: int, lo: int, hi: int, step: int, ev: 
                 or (math.isfinite(longer) and fc >= target >= longer))
 
 
-def _cutoff_of(taps: NDArray[np.float64], lag: float, req: Request) -> float:
-    from .cutoff import cutoff
+def _cutoff_of(taps: NDArray[np.float64], lag: float, req: Request,
+               hint: float | None = None) -> float:
+    """``-3dB`` cutoff (Hz) of exact taps, as :func:`jacobidiff.cutoff.cutoff` defines it.
 
-    lead = (len(taps) - 1) // 2 if req.kind == "central" else 0
-    filt = FIRFilter(taps, req.fs, req.order, (lag - lead) / req.fs, lead=lead,
-                     exactness_degree=0)
-    try:
-        return float(cutoff(filt))
-    except (ValueError, ArithmeticError):
-        return math.nan
+    ``A(0+) = 1`` for taps exact on degree ``>= n``. The first crossing of ``1/sqrt(2)`` is
+    bracketed on an FFT grid of 16 points per ``fs / ntaps``; for windows over 8192 taps
+    with a ``hint`` (the family's predicted cutoff, Hz) it is bracketed by stepping out from
+    the hint on the exact response instead. Then refined by Brent's method on the exact
+    response.
+    """
+    from scipy import optimize
+
+    h = np.asarray(taps)
+    fs, n = req.fs, req.order
+    k = np.arange(h.size) - lag
+
+    def amp(f: NDArray[np.float64]) -> NDArray[np.float64]:
+        w = 2 * np.pi * np.atleast_1d(f) / fs
+        phasors = np.exp(-1j * np.multiply.outer(w, k))
+        return np.asarray(np.abs(np.einsum("fk,k->f", phasors, h))
+                          / (2 * np.pi * np.atleast_1d(f)) ** n)
+
+    def g(f: float) -> float:
+        return float(amp(np.array([f]))[0]) - _HALF
+
+    bracket = None
+    if hint is not None and math.isfinite(hint) and 0 < hint < fs / 2 and h.size > 8192:
+        lo, hi = 0.9 * hint, min(1.1 * hint, fs / 2)
+        for _ in range(40):
+            if g(lo) > 0:
+                break
+            lo *= 0.8
+        for _ in range(40):
+            if g(hi) < 0 or hi >= fs / 2:
+                break
+            hi = min(hi * 1.25, fs / 2)
+        if g(lo) > 0 > g(hi):
+            # long windows keep the shape of the family's profile, whose first crossing
+            # is the hint: no earlier crossing to look for
+            bracket = (lo, hi)
+    if bracket is None:
+        m = int(2 ** math.ceil(math.log2(max(1024, 16 * h.size))))
+        kk = np.arange(m // 2 + 1)
+        grid = np.abs(np.fft.rfft(h, n=m))[1:] / (2 * np.pi * kk[1:] * fs / m) ** n
+        below = np.flatnonzero(grid < _HALF)
+        if below.size == 0:
+            return math.nan
+        j = int(below[0]) + 1
+        lo, hi = (j - 1) * fs / m, j * fs / m
+        if j == 1:
+            lo = hi * 1e-6
+        if g(lo) < 0:
+            return lo
+        bracket = (lo, hi)
+    return float(optimize.brentq(g, *bracket, xtol=1e-12 * fs, rtol=1e-12))
+
+
+_HALF = 1.0 / math.sqrt(2.0)
 
 
 def attenuation_db(taps: NDArray[np.float64], fs: float, order: int, edge: float) -> float:
@@ -521,11 +640,11 @@ def search(req: Request, strict: bool) -> Outcome:
                     seen.add(fam)
                     extra.append(fam)
         scored = sorted(scored + _screen(req, extra), key=lambda s: s[0])
-    if len(scored) <= 5 * FINALISTS:
+    if len(scored) <= 3 * FINALISTS:
         finalists = [fam for _, fam in scored]
     else:
         # the next few too, so that the runner-up table and relaxation have a choice
-        finalists = [fam for _, fam in scored[:FINALISTS + 4]]
+        finalists = [fam for _, fam in scored[:FINALISTS + 2]]
     ev = _Evaluator(req)
     edges = _EdgeBank(req) if req.samples is not None and req.kind == "central" else None
     results: list[tuple[Candidate, _Realized, FIRFilter | None, dict[str, float]]] = []

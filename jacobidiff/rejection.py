@@ -28,10 +28,18 @@ from numpy.polynomial import legendre
 from numpy.typing import ArrayLike, NDArray
 from scipy import linalg
 
-from .moments import legendre_design
+from .moments import legendre_design as _legendre_design
 
 #: Relative residual of the constraints above which the Gram solution is replaced by QR.
 _REFINE_TOL = 1e-13
+
+
+@functools.lru_cache(maxsize=32)
+def legendre_design(ntaps: int, degree: int) -> NDArray[np.float64]:
+    """:func:`jacobidiff.moments.legendre_design`, cached (read-only)."""
+    out = _legendre_design(ntaps, degree)
+    out.setflags(write=False)
+    return out
 
 
 @functools.lru_cache(maxsize=256)
@@ -135,21 +143,27 @@ def constrained_taps(weights: NDArray[np.float64], order: int, degree: int, lag:
 
 def _residual(A: NDArray[np.float64], h: NDArray[np.float64],
               b: NDArray[np.float64]) -> float:
-    scale = float(np.max(np.abs(A) @ np.abs(h)) + np.max(np.abs(b)))
-    return float(np.max(np.abs(A @ h - b))) / max(scale, 1e-300)
+    scale = float(np.max(_matvec(np.abs(A), np.abs(h))) + np.max(np.abs(b)))
+    return float(np.max(np.abs(_matvec(A, h) - b))) / max(scale, 1e-300)
+
+
+def _matvec(A: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.float64]:
+    # einsum, not BLAS: small threaded gemv calls can stall for milliseconds on a busy machine
+    return np.asarray(np.einsum("ik,k...->i...", A, x))
 
 
 def _gram_solution(A: NDArray[np.float64], w: NDArray[np.float64],
                    b: NDArray[np.float64]) -> NDArray[np.float64] | None:
     AW = A * w
-    gram = AW @ A.T
+    gram = np.einsum("ik,jk->ij", AW, A)
     try:
         factor = linalg.cho_factor(gram, check_finite=False)
     except linalg.LinAlgError:
         return None
-    h = AW.T @ linalg.cho_solve(factor, b, check_finite=False)
+    h = np.einsum("ik,i->k", AW, linalg.cho_solve(factor, b, check_finite=False))
     for _ in range(2):
-        h = h + AW.T @ linalg.cho_solve(factor, b - A @ h, check_finite=False)
+        h = h + np.einsum("ik,i->k", AW, linalg.cho_solve(factor, b - _matvec(A, h),
+                                                          check_finite=False))
     if not np.all(np.isfinite(h)) or _residual(A, h, b) > _REFINE_TOL:
         return None
     return np.asarray(h)
@@ -179,10 +193,12 @@ def fit_taps(weights: NDArray[np.float64], order: int, degree: int, lags: ArrayL
     rhs = np.stack([moment_targets(order, degree, v, w.size, fs) for v in lag], axis=-1)
     AW = A * w
     try:
-        factor = linalg.cho_factor(AW @ A.T, check_finite=False)
-        h = AW.T @ linalg.cho_solve(factor, rhs, check_finite=False)
+        factor = linalg.cho_factor(np.einsum("ik,jk->ij", AW, A), check_finite=False)
+        h = np.einsum("ik,ij->kj", AW, linalg.cho_solve(factor, rhs, check_finite=False))
         for _ in range(2):
-            h = h + AW.T @ linalg.cho_solve(factor, rhs - A @ h, check_finite=False)
+            corr = linalg.cho_solve(factor, rhs - np.einsum("ik,kj->ij", A, h),
+                                    check_finite=False)
+            h = h + np.einsum("ik,ij->kj", AW, corr)
         ok = bool(np.all(np.isfinite(h)))
     except linalg.LinAlgError:
         ok = False

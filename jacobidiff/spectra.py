@@ -47,7 +47,7 @@ Density = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 
 #: Lags sampled along each edge zone when the boundary estimators' errors are summed; the
 #: per-lag MSE is interpolated (in log scale) between them.
-EDGE_LAG_SAMPLES = 33
+EDGE_LAG_SAMPLES = 17
 
 
 @dataclass(frozen=True, eq=False)
@@ -266,7 +266,7 @@ def estimate_spectra(x: ArrayLike, fs: float, cutoff: float, *,
 
 # --- the mean-square error ------------------------------------------------------------------
 def _grid_size(ntaps: int) -> int:
-    return int(2 ** math.ceil(math.log2(max(4096, 16 * ntaps))))
+    return int(2 ** math.ceil(math.log2(max(2048, 8 * ntaps))))
 
 
 def tap_mse(taps: NDArray[np.float64], lags: ArrayLike, fs: float, order: int,
@@ -286,7 +286,7 @@ def tap_mse(taps: NDArray[np.float64], lags: ArrayLike, fs: float, order: int,
         total += _integral(np.abs(resp - ideal) ** 2, signal.psd(f, fs), f)
         total += _lines(h, lag, fs, order, signal, ideal=True)
     if noise is not None:
-        total += noise.white * np.sum(h * h, axis=-1)
+        total += noise.white * np.einsum("ij,ij->i", h, h)
         if noise.density is not None:
             total += _integral(np.abs(resp) ** 2, noise.coloured(f), f)
         total += _lines(h, lag, fs, order, noise, ideal=False)
@@ -306,7 +306,7 @@ def _lines(h: NDArray[np.float64], lag: NDArray[np.float64], fs: float, order: i
         if fl > fs / 2.0:
             continue
         w = 2.0 * np.pi * fl / fs
-        resp = (h @ np.exp(-1j * w * k)) * np.exp(1j * w * lag)
+        resp = np.einsum("ij,j->i", h, np.exp(-1j * w * k)) * np.exp(1j * w * lag)
         err = resp - (2j * np.pi * fl) ** order if ideal else resp
         out += power * np.abs(err) ** 2
     return out
