@@ -231,7 +231,7 @@ def estimate_spectra(x: ArrayLike, fs: float, cutoff: float, *,
     >>> t = np.arange(5000) / 1000.0
     >>> sig, noi = estimate_spectra(np.sin(2 * np.pi * 5 * t) + 0.1 * rng.normal(size=t.size),
     ...                             1000.0, 20.0)
-    >>> round(np.sqrt(noi.white), 2), round(sig.variance(1000.0), 1)
+    >>> round(float(np.sqrt(noi.white)), 2), round(sig.variance(1000.0), 1)
     (0.1, 0.5)
     """
     from scipy import signal as sps
