@@ -75,8 +75,8 @@ EDGE_FAMILIES: tuple[tuple[float, int], ...] = tuple((k, q) for k in (0.0, 1.0, 
 OBJECTIVES: tuple[str, ...] = ("mse", "noise_l2", "noise_l1", "delay", "attenuation")
 #: Relaxation order (first relaxed first).
 RELAX_ORDER: tuple[str, ...] = ("min_attenuation", "max_delay", "cutoff")
-#: Relative distance from the target cutoff still counted as reaching it, when the window
-#: cannot move further (shortest realizable window, or the record length).
+#: Relative distance from the target of a family's predicted cutoff beyond which the
+#: screening ranks it after the families predicted to reach the target.
 CUTOFF_SLACK = 0.1
 
 
@@ -517,9 +517,10 @@ class _Evaluator:
 
 def _reaches(fc: float, target: float, N: int, lo: int, hi: int, step: int, ev: _Evaluator,
              fam: Family) -> bool:
-    if abs(fc - target) <= CUTOFF_SLACK * target:
+    """Whether the family reaches the target: it lies between the cutoffs of two realizable
+    windows (so ``N`` is the closest to it up to the quantization of the window)."""
+    if abs(fc - target) <= 1e-3 * target:
         return True
-    # the target lies between two achievable windows: reached to the quantization of N
     shorter = ev.realize(fam, N - step)[2] if N - step >= lo else math.nan
     longer = ev.realize(fam, N + step)[2] if N + step <= hi else math.nan
     return bool((math.isfinite(shorter) and shorter >= target >= fc)
@@ -699,35 +700,55 @@ def _probe(req: Request, fams: Sequence[Family]) -> None:
 
 def _meet_delay(req: Request, ev: _Evaluator, real: _Realized,
                 prof: Profile) -> tuple[_Realized, Family]:
-    """Causal designs with free ``xi``: lower ``xi`` until the delay meets ``max_delay``."""
-    if (req.kind != "causal" or req.max_delay is None or req.xi is not None):
+    """Causal designs with free ``xi``: the delay held at ``max_delay`` exactly.
+
+    With ``D = max_delay fs`` samples, the window ``N`` is found by bisection on the
+    realized cutoff of the family with ``xi = min(xi_optimal, D / N)``, then the closer of
+    the two windows around the target is kept.
+    """
+    if req.kind != "causal" or req.max_delay is None or req.xi is not None:
         return real, real.fam
-    delay = real.lag / req.fs
-    if delay <= req.max_delay:
+    if real.lag / req.fs <= req.max_delay * (1 + 1e-12):
         return real, real.fam
     k, m, q, _ = real.fam
-    fam: Family = (k, m, q, "optimal")
-    current = real
-    for _ in range(3):
-        xi = max(0.0, min(1.0, req.max_delay * req.fs / current.N))
-        fam = (k, m, q, round(xi, 12))
-        prof2 = profile(req.kind, req.order, *fam)
-        if prof2 is None:
-            return current, current.fam
-        nxt = ev.tune(fam, prof2)
-        if nxt is None:
-            return current, current.fam
-        current = nxt
-        if current.lag / req.fs <= req.max_delay * (1 + 1e-12):
-            break
-    if current.lag / req.fs > req.max_delay * (1 + 1e-12):
-        # same window, xi set so the delay is max_delay exactly
-        xi = max(0.0, min(1.0, req.max_delay * req.fs / current.N))
-        fam = (k, m, q, xi)
-        taps, lag, fc = ev.realize(fam, current.N)
-        current = _Realized(fam, current.N, taps, lag, fc,
-                            abs(fc - req.target) <= CUTOFF_SLACK * req.target)
-    return current, current.fam
+    opt = optimal_xi(req.order, k, m, q)
+    D = req.max_delay * req.fs
+    n_min, n_max = _window_limits(req, _degree(req.kind, req.order, k, m, q, "optimal"))
+
+    def fam_at(N: int) -> Family:
+        return (k, m, q, max(0.0, min(opt, D / N)))
+
+    def fc(N: int) -> float:
+        try:
+            return ev.realize(fam_at(N), N)[2]
+        except (ValueError, np.linalg.LinAlgError):
+            return math.nan
+
+    lo, hi = n_min, min(n_max, max(real.N * 4, n_min + 1))
+    f_lo, f_hi = fc(lo), fc(hi)
+    if not (math.isfinite(f_lo) and math.isfinite(f_hi)):
+        return real, real.fam
+    if f_lo < req.target:
+        best = lo
+    elif f_hi > req.target:
+        best = hi
+    else:
+        while hi - lo > 1:  # invariant: fc(lo) >= target > fc(hi)
+            mid = (lo + hi) // 2
+            v = fc(mid)
+            if not math.isfinite(v):
+                break
+            if v >= req.target:
+                lo = mid
+            else:
+                hi = mid
+        best = min((lo, hi), key=lambda N: abs(math.log(fc(N) / req.target)))
+    fam = fam_at(best)
+    taps, lag, c = ev.realize(fam, best)
+    reaches = _reaches(c, req.target, best, n_min, n_max, 1, ev, fam) or (
+        fc(best - 1) >= req.target >= c if best - 1 >= n_min else False) or (
+        c >= req.target >= fc(best + 1) if best + 1 <= n_max else False)
+    return _Realized(fam, best, taps, lag, c, bool(reaches)), fam
 
 
 def _fallback(req: Request, ev: _Evaluator, edges: _EdgeBank | None
