@@ -89,15 +89,53 @@ def test_identify_table_and_simulation() -> None:
         assert name in text
 
 
-@pytest.mark.parametrize("model", ["energy", "power", "mf-power"])
-def test_identify_other_models_json(model: str) -> None:
-    proc = _robid("identify", "--dataset", "emps", "--data", str(_data("DATA_EMPS.mat")),
-                  "--model", model, "--json", "--asymmetric")
-    assert proc.returncode == 0, proc.stderr
-    out = json.loads(proc.stdout)
+#: The benchmark's published IDIM estimates (M, Fv, Fc, OF), as in test_emps_reference.py.
+PUBLISHED_EMPS = {"M": 95.1089, "Fv": 203.5034, "Fc": 20.3935, "OF": -3.1648}
+ENERGY_MODELS = ("energy", "power", "mf-power")
+
+
+@pytest.fixture(scope="module")
+def emps_energy_models() -> dict[str, dict]:
+    """``robid identify --dataset emps --asymmetric --json`` for the three energy-based
+    models."""
+    out = {}
+    for model in ENERGY_MODELS:
+        proc = _robid("identify", "--dataset", "emps", "--data", str(_data("DATA_EMPS.mat")),
+                      "--model", model, "--json", "--asymmetric")
+        assert proc.returncode == 0, proc.stderr
+        out[model] = json.loads(proc.stdout)
+    return out
+
+
+@pytest.mark.parametrize("model", ENERGY_MODELS)
+def test_identify_other_models_json(model: str, emps_energy_models: dict[str, dict]) -> None:
+    out = emps_energy_models[model]
     assert out["model"] == model
-    assert list(out["parameters"]) == ["M", "Fv_pos", "Fv_neg", "Fc_pos", "Fc_neg"]
-    assert out["parameters"]["M"]["estimate"] == pytest.approx(95.1, rel=0.02)
+    params = out["parameters"]
+    assert list(params) == ["M", "Fv_pos", "Fv_neg", "Fc_pos", "Fc_neg"]
+    est = {k: p["estimate"] for k, p in params.items()}
+    # every parameter against the published benchmark: the inertia within 0.6 % (a
+    # one-sample misalignment of the power model moves it by 0.7 %), and the mean friction
+    # of the asymmetric model (its symmetric equivalent) within 5 %
+    assert est["M"] == pytest.approx(PUBLISHED_EMPS["M"], rel=6e-3)
+    assert (est["Fv_pos"] + est["Fv_neg"]) / 2 == pytest.approx(PUBLISHED_EMPS["Fv"], rel=0.05)
+    assert (est["Fc_pos"] + est["Fc_neg"]) / 2 == pytest.approx(PUBLISHED_EMPS["Fc"], rel=0.05)
+    # the direction dependence the IDIM reference shows (test_emps_reference.py)
+    assert est["Fv_neg"] > 1.3 * est["Fv_pos"]
+    for p in params.values():
+        assert 0 < p["relative_std_percent"] < 2.0
+        assert p["relative_std_percent"] == pytest.approx(100 * p["std"] / abs(p["estimate"]))
+
+
+def test_identify_energy_models_agree(emps_energy_models: dict[str, dict]) -> None:
+    """Energy and power are the integral and the derivative form of one model: every
+    parameter agrees within 0.2 %; with the modulating functions within 1 %. A one-sample
+    shift of the power model's input power breaks both (0.7 % on M, 2.5 % on Fv_pos)."""
+    est = {m: np.array([p["estimate"] for p in out["parameters"].values()])
+           for m, out in emps_energy_models.items()}
+    np.testing.assert_allclose(est["power"], est["energy"], rtol=2e-3)
+    np.testing.assert_allclose(est["mf-power"], est["power"], rtol=1e-2)
+    np.testing.assert_allclose(est["mf-power"], est["energy"], rtol=1e-2)
 
 
 def test_malformed_input_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -40,7 +40,7 @@ from collections.abc import Sequence
 from . import identify, montecarlo, reproduce, simulate
 from ._common import CLIError, Parser, Progress, one_line
 
-#: The command modules, in ``--help`` order; each has ``add_parser(sub)`` and ``run(args)``.
+#: The command modules, in ``--help`` order; each has ``register(sub)`` and ``run(args)``.
 COMMANDS = (identify, simulate, reproduce, montecarlo)
 
 
@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog="robid", description="Robot dynamic identification.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     for command in COMMANDS:
-        command.add_parser(sub)
+        command.register(sub)
     return parser
 
 

@@ -23,7 +23,6 @@ ROBOTS: tuple[str, ...] = ("1r", "pendulum", "2r", "emps")
 TRAJECTORIES: tuple[str, ...] = ("quintic", "fourier")
 CONTROLLERS: tuple[str, ...] = ("ctpid", "pd")
 RULES: tuple[str, ...] = ("exact", "trapezoidal", "midpoint", "simpson", "product")
-FILE_TYPES: tuple[str, ...] = (".csv", ".npz", ".mat")
 
 
 class CLIError(Exception):
@@ -78,47 +77,11 @@ class Progress:
 
 def read_columns(path: Path) -> dict[str, NDArray[np.float64]]:
     """Named numeric columns of a CSV (header row), NPZ or MAT file (2-D arrays: one
-    column per entry of the second axis, named ``NAME`` as a block)."""
-    import numpy as np
+    column per entry of the second axis, named ``NAME`` as a block), read by
+    :func:`jacobidiff.io.read_columns` (one-line ``DataFileError``)."""
+    from jacobidiff.io import read_columns as read
 
-    if not path.is_file():
-        raise CLIError(f"data file not found: {path}")
-    suffix = path.suffix.lower()
-    if suffix not in FILE_TYPES:
-        raise CLIError(f"{path}: unknown file type {suffix!r}; expected "
-                       f"{', '.join(FILE_TYPES)}")
-    raw: dict[str, Any]
-    if suffix == ".csv":
-        from ..datasets.tables import read_csv_columns
-
-        try:
-            raw = dict(read_csv_columns(path))
-        except ValueError as exc:
-            raise CLIError(str(exc)) from None
-    elif suffix == ".npz":
-        try:
-            with np.load(path, allow_pickle=False) as npz:
-                raw = {k: npz[k] for k in npz.files}
-        except Exception as exc:  # numpy raises several types for corrupt archives
-            raise CLIError(f"{path}: not a readable NPZ file ({type(exc).__name__})") from None
-    else:
-        from scipy.io import loadmat
-
-        try:
-            raw = {k: v for k, v in loadmat(path).items() if not k.startswith("__")}
-        except Exception as exc:  # scipy raises several types for corrupt files
-            raise CLIError(f"{path}: not a readable MATLAB v5 file "
-                           f"({type(exc).__name__})") from None
-    out: dict[str, NDArray[np.float64]] = {}
-    for key, value in raw.items():
-        arr = np.asarray(value)
-        if arr.dtype.kind not in "biuf":
-            continue  # strings, structs: not signals
-        arr = arr.astype(float)
-        if arr.ndim == 2 and 1 in arr.shape:
-            arr = arr.ravel()  # MATLAB column / row vectors
-        out[key] = arr
-    return out
+    return read(path)
 
 
 def pick(columns: dict[str, NDArray[np.float64]], names: Sequence[str], option: str,

@@ -338,7 +338,7 @@ def _identify_emps(args: argparse.Namespace) -> int:
 
 
 
-def add_parser(sub: Any) -> None:
+def register(sub: Any) -> None:
     """Register ``identify`` on the subparsers ``sub``."""
     ident = sub.add_parser("identify", help="identify a model from measured data",
                            epilog=_EPILOG_IDENTIFY,

@@ -104,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def add_parser(sub: Any) -> None:
+def register(sub: Any) -> None:
     """Register ``montecarlo`` on the subparsers ``sub``."""
     from ..montecarlo import GRID_DIFFERENTIATORS, GRID_MODELS
 

@@ -72,7 +72,7 @@ def _print(args: argparse.Namespace, study: Any, result: dict[str, Any]) -> None
         print(study.render(result))
 
 
-def add_parser(sub: Any) -> None:
+def register(sub: Any) -> None:
     """Register ``reproduce`` on the subparsers ``sub``."""
     rep = sub.add_parser("reproduce", help="reproduce a study of the source", epilog=_EPILOG,
                          formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -131,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 
-def add_parser(sub: Any) -> None:
+def register(sub: Any) -> None:
     """Register ``simulate`` on the subparsers ``sub``."""
     sim = sub.add_parser("simulate", help="simulate a robot in closed loop and write the "
                                           "data identify reads",

@@ -23,8 +23,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from jacobidiff.io import read_columns, read_csv_columns
+
 from .measurement import Measurement, UniformlySampled, uniform_period
-from .tables import read_csv_columns
 
 #: Signals every EMPS file holds, one value per sample.
 SIGNALS: tuple[str, ...] = ("t", "qm", "qg", "vir")
@@ -208,7 +209,7 @@ def load_emps(path: str | os.PathLike[str]) -> EMPSRun:
     Parameters
     ----------
     path : str or path-like
-        ``.mat`` (MATLAB v5, read with :func:`scipy.io.loadmat`), ``.npz`` (arrays named like
+        ``.mat`` (MATLAB v5), ``.npz`` (arrays named like
         the MATLAB variables) or ``.csv`` (header row of variable names; ``gtau``, ``kp``,
         ``kv`` as constant columns).
 
@@ -221,7 +222,8 @@ def load_emps(path: str | os.PathLike[str]) -> EMPSRun:
     FileNotFoundError
         If ``path`` does not exist (the message says where the benchmark is distributed).
     ValueError
-        One line naming the file and the problem: unknown format, unreadable file, missing
+        One line naming the file and the problem (the file readers of :mod:`jacobidiff.io`
+        raise :class:`jacobidiff.io.DataFileError`): unknown format, unreadable file, missing
         variables, wrong shapes, unequal lengths, non-uniform time, NaN or infinite values.
 
     Examples
@@ -235,23 +237,9 @@ def load_emps(path: str | os.PathLike[str]) -> EMPSRun:
         raise FileNotFoundError(f"EMPS data file not found: {p} (the benchmark files are "
                                 f"distributed at {SOURCE_URL})")
     suffix = p.suffix.lower()
-    if suffix == ".mat":
-        from scipy.io import loadmat
-
-        try:
-            raw = loadmat(p)
-        except Exception as exc:  # scipy raises several types for corrupt files
-            raise ValueError(f"{p}: not a readable MATLAB v5 file ({type(exc).__name__}: "
-                             f"{str(exc).splitlines()[0] if str(exc) else 'no detail'})") from None
-        data = {k: v for k, v in raw.items() if not k.startswith("__")}
-        return _from_mapping(data, str(p), constant_scalars=False)
-    if suffix == ".npz":
-        try:
-            with np.load(p, allow_pickle=False) as npz:
-                data = {k: npz[k] for k in npz.files}
-        except Exception as exc:
-            raise ValueError(f"{p}: not a readable NPZ file ({type(exc).__name__})") from None
-        return _from_mapping(data, str(p), constant_scalars=False)
+    if suffix in (".mat", ".npz"):
+        # jacobidiff.io: numeric variables, MATLAB vectors as 1-D, one-line DataFileError
+        return _from_mapping(dict(read_columns(p)), str(p), constant_scalars=False)
     if suffix == ".csv":
         columns = read_csv_columns(p, expected=",".join(SIGNALS + SCALARS))
         return _from_mapping(dict(columns), str(p), constant_scalars=True)

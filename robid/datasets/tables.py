@@ -1,11 +1,12 @@
 """Named numeric columns from a CSV file with a header row.
 
-The reader lives in :mod:`jacobidiff.io`, the one IO module of both command lines and the
-dataset loaders; it is re-exported here for the loaders of this package.
+The reader is :func:`jacobidiff.io.read_csv_columns`, the one IO module both command lines
+and robid's loaders use (errors: one-line :class:`jacobidiff.io.DataFileError`, a
+``ValueError``); this module keeps its old import path.
 """
 
 from __future__ import annotations
 
-from jacobidiff.io import read_csv_columns
+from jacobidiff.io import DataFileError, read_csv_columns
 
-__all__ = ["read_csv_columns"]
+__all__ = ["DataFileError", "read_csv_columns"]
