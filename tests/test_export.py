@@ -411,3 +411,77 @@ def test_bad_arguments(kwargs: dict[str, object], match: str, causal: FIRFilter)
 def test_not_a_fir_filter() -> None:
     with pytest.raises(TypeError, match="FIRFilter"):
         export_filter("taps", "c")  # type: ignore[arg-type]
+
+
+# --- the command line ---------------------------------------------------------------------------
+def _cli(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    from jacobidiff.cli import main
+
+    code = main(args)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_cli_help_examples_run(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                               monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every ``jacobidiff export`` line of ``export --help`` runs as printed."""
+    import shlex
+
+    code, help_text, _ = _cli(["export", "--help"], capsys)
+    assert code == 0
+    examples = help_text.split("examples:")[1].split("formats:")[0].replace("\\\n", " ")
+    lines = [ln.split("#")[0].strip() for ln in examples.splitlines() if ln.strip()]
+    assert sum(ln.startswith("jacobidiff export") for ln in lines) == 4
+    monkeypatch.chdir(tmp_path)
+    for line in lines:
+        code, _, err = _cli(shlex.split(line)[1:], capsys)
+        assert code == 0, (line, err)
+    assert sorted(p.name for p in (tmp_path / "gen").iterdir()) == [
+        "jd_filter.c", "jd_filter.h", "jd_filter_cmsis.c", "jd_filter_cmsis.h", "velocity.c",
+        "velocity.h"]
+    assert (tmp_path / "specs" / "jd_filter.json").exists()
+
+
+def test_cli_json_spec_round_trip(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    spec = "savgol:window_length=21,polyorder=3,label=SG"
+    code, _, err = _cli(["export", "--filter", spec, "--fs", "100", "--format", "json",
+                         "--out", str(tmp_path), "--name", "sg"], capsys)
+    assert code == 0, err
+    settings, specs = load_spec_file(str(tmp_path / "sg.json"))
+    from jacobidiff.specs import parse_filter_spec
+
+    want = parse_filter_spec(spec).build(100.0, 1)
+    got = specs[0].build(settings["fs"], settings["order"])
+    np.testing.assert_array_equal(got.taps, want.taps)  # type: ignore[attr-defined]
+    assert specs[0].label == "SG"
+
+
+@pytest.mark.parametrize(("args", "match"), [
+    (["--format", "vhdl"], "invalid choice"),
+    (["--format", "c", "--dtype", "int8"], "invalid choice"),
+    (["--format", "c", "--filter", "central:foo=1"], "unknown parameter"),
+    (["--format", "c", "--filter", "butterworth:cutoff=5"], "FIR"),
+    (["--format", "c", "--name", "1x"], "C identifier"),
+    (["--format", "c", "--input-range", "0"], "input_range"),
+    (["--format", "json", "--dtype", "q15"], "dtype"),
+    (["--format", "c", "--fs", "-5"], "fs"),
+])
+def test_cli_bad_input_exits_2_with_one_line(args: list[str], match: str, tmp_path: Path,
+                                             capsys: pytest.CaptureFixture[str]) -> None:
+    base = {"--filter": "central:kappa=2,q=2,T=0.2", "--fs": "100", "--out": str(tmp_path / "o")}
+    given = dict(zip(args[::2], args[1::2], strict=True))
+    argv = ["export"] + [v for k, val in {**base, **given}.items() for v in (k, val)]
+    code, _, err = _cli(argv, capsys)
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and match in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_cli_unwritable_output(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    blocker = tmp_path / "afile"
+    blocker.write_text("x")
+    for target, match in ((blocker, "not a directory"), (tmp_path / "no" / "gen", "parent")):
+        code, _, err = _cli(["export", "--filter", "central:T=0.2", "--fs", "100", "--format",
+                             "c", "--out", str(target)], capsys)
+        assert code == 2 and match in err and len(err.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]

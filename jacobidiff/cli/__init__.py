@@ -13,19 +13,21 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from . import apply, compare, demo, design
+from . import apply, compare, demo, design, export
 from ._common import CLIError, Parser, one_line
 
 __all__ = ["COMMANDS", "CLIError", "build_parser", "main"]
 
 #: The command modules, in the order ``--help`` lists them.
-COMMANDS = (design, compare, apply, demo)
+COMMANDS = (design, compare, apply, export, demo)
 
 _MAIN_EPILOG = """examples (each command has its own --help):
   jacobidiff design --order 1 --cutoff 8 --fs 100 --kind central --json
   jacobidiff compare --fs 100 --filter "central:q=2,T=0.2" --filter "savgol:window_length=21,\
 polyorder=3"
   jacobidiff apply signal.csv --order 1 --cutoff 8 --out dx.csv
+  jacobidiff export --filter "causal:q=1,cutoff=25" --fs 1000 --format c --dtype q15 \
+--out gen/
   jacobidiff demo
 """
 
