@@ -138,6 +138,7 @@ class Browser:
 
     def open(self, url: str, timeout: float = 60.0) -> None:
         """Load ``url`` and wait until the design's magnitude curve is there."""
+        self.driver.get_log("performance")  # forget the requests of earlier pages
         self.driver.get(url)
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
@@ -154,8 +155,13 @@ class Browser:
                        "const out = {}; for (const k of Object.keys(d)) "
                        "out[k] = Array.from(d[k], v => (v === null ? NaN : v)); return out;",
                        name)
-        return {k: np.asarray(v, dtype=float if k not in ("name", "label", "color") else object)
-                for k, v in data.items()}
+        out = {}
+        for k, v in data.items():
+            try:
+                out[k] = np.asarray(v, dtype=float)
+            except (TypeError, ValueError):  # text columns
+                out[k] = np.asarray(v, dtype=object)
+        return out
 
     def model(self, cls: str, prop: str) -> Any:
         """Property ``prop`` of the Bokeh model with CSS class ``cls``."""
@@ -189,6 +195,11 @@ class Browser:
         if el is None:
             raise LookupError(f"no {tag} in component {cls}")
         el.click()
+
+    def show_tab(self, index: int) -> None:
+        """Show tab ``index`` of the designer and let it paint."""
+        self.js("jdModel('jd-tabs').active = arguments[0];", index)
+        time.sleep(0.5)
 
     def wait(self, script: str, *args: Any, timeout: float = 30.0) -> Any:
         """Poll ``script`` until it returns a truthy value."""

@@ -243,12 +243,12 @@ class Designer:
             self.errors["signal"], self.signal_status,
             pn.pane.Bokeh(self.time_plots[0]), pn.pane.Bokeh(self.time_plots[1]),
             sizing_mode="stretch_width")
-        self.spec_text = w.TextAreaInput(name="spec JSON (jacobidiff compare --spec)",
+        self.spec_text = w.TextAreaInput(label="spec JSON (jacobidiff compare --spec)",
                                          disabled=True, height=220,
                                          css_classes=["jd-spec"])
-        self.snippet_text = w.TextAreaInput(name="Python", disabled=True, height=180,
+        self.snippet_text = w.TextAreaInput(label="Python", disabled=True, height=180,
                                             css_classes=["jd-snippet"])
-        self.header_text = w.TextAreaInput(name="C header", disabled=True, height=180,
+        self.header_text = w.TextAreaInput(label="C header", disabled=True, height=180,
                                            css_classes=["jd-header"])
         downloads = pn.Row(
             w.FileDownload(callback=self._download("spec"), filename="design.json",

@@ -18,7 +18,7 @@ import param
 from ..discretization import RULES
 from ..filters import EDGE_MODES
 from ..tuning import KINDS
-from .model import COMPARATORS, WINDOW_MODES, DesignSettings, parse_frequencies
+from .model import COMPARATORS, WINDOW_MODES, DesignSettings, SettingsError, parse_frequencies
 from .signals import BUILTIN
 
 #: Parameters of :class:`DesignerState` kept in the URL query.
@@ -26,6 +26,7 @@ URL_PARAMETERS: tuple[str, ...] = ("kind", "order", "fs", "window", "cutoff", "T
                                    "kappa", "mu", "q", "xi", "rule", "edges", "automatic",
                                    "reject", "comparators", "signal")
 _DEFAULT = DesignSettings()
+_NUMBERS = ("order", "fs", "cutoff", "T", "N", "kappa", "mu", "q")
 
 
 _action: Any = param.Action  # its stubs expect a callable without the object argument
@@ -50,29 +51,37 @@ class DesignerState(param.Parameterized):
     """
 
     kind: Any = param.Selector(objects=list(KINDS), default=_DEFAULT.kind,
-                          doc="causal (on-line) or central (off-line) Jacobi design")
-    order = param.Integer(default=_DEFAULT.order, doc="derivative order n")
-    fs = param.Number(default=_DEFAULT.fs, doc="sampling rate (Hz)")
+                               doc="causal (on-line) or central (off-line) Jacobi design")
+    order = param.Integer(default=_DEFAULT.order, allow_None=True,
+                          doc="derivative order n")
+    fs = param.Number(default=_DEFAULT.fs, allow_None=True,
+                      doc="sampling rate (Hz)")
     window: Any = param.Selector(objects=list(WINDOW_MODES), default=_DEFAULT.window,
-                            doc="choose the window by cutoff (Hz), T (s) or N (intervals)")
-    cutoff = param.Number(default=_DEFAULT.cutoff, doc="target -3dB cutoff (Hz)")
-    T = param.Number(default=_DEFAULT.T, doc="window length (s)")
-    N = param.Integer(default=_DEFAULT.N, doc="window length (sampling intervals)")
-    kappa = param.Number(default=_DEFAULT.kappa, doc="weight exponent at the newest end")
-    mu = param.Number(default=_DEFAULT.mu, doc="weight exponent at the oldest end")
-    q = param.Integer(default=_DEFAULT.q, doc="truncation order")
+                                 doc="choose the window by cutoff (Hz), T (s) or N (intervals)")
+    cutoff = param.Number(default=_DEFAULT.cutoff, allow_None=True,
+                          doc="target -3dB cutoff (Hz)")
+    T = param.Number(default=_DEFAULT.T, allow_None=True,
+                     doc="window length (s)")
+    N = param.Integer(default=_DEFAULT.N, allow_None=True,
+                      doc="window length (sampling intervals)")
+    kappa = param.Number(default=_DEFAULT.kappa, allow_None=True,
+                         doc="weight exponent at the newest end")
+    mu = param.Number(default=_DEFAULT.mu, allow_None=True,
+                      doc="weight exponent at the oldest end")
+    q = param.Integer(default=_DEFAULT.q, allow_None=True,
+                      doc="truncation order")
     xi = param.String(default=_DEFAULT.xi, doc="'optimal' or delay ratio in [0, 1]")
     rule: Any = param.Selector(objects=list(RULES), default=_DEFAULT.rule,
-                          doc="discretization rule")
+                               doc="discretization rule")
     edges: Any = param.Selector(objects=list(EDGE_MODES), default=_DEFAULT.edges,
-                           doc="edge handling of the time-domain estimate")
+                                doc="edge handling of the time-domain estimate")
     automatic = param.Boolean(default=_DEFAULT.automatic,
                               doc="let jacobidiff.design choose kappa, mu, q, xi")
     reject = param.String(default="", doc="frequencies (Hz) to reject, comma separated")
     comparators = param.ListSelector(default=[], objects=list(COMPARATORS),
                                      doc="comparators tuned to the same cutoff")
     signal: Any = param.Selector(objects=[*BUILTIN, "csv"], default="3.2.2",
-                            doc="time-domain signal: a built-in one or the loaded CSV")
+                                 doc="time-domain signal: a built-in one or the loaded CSV")
     csv = param.Bytes(default=None, allow_None=True,
                       doc="content of the loaded CSV file (time-domain tab)")
     saved = param.List(default=[], item_type=DesignSettings,
@@ -87,8 +96,12 @@ class DesignerState(param.Parameterized):
         Raises
         ------
         SettingsError
-            When ``reject`` is not a list of positive frequencies.
+            When a numeric field is empty, or ``reject`` is not a list of positive
+            frequencies.
         """
+        for name in _NUMBERS:
+            if getattr(self, name) is None:
+                raise SettingsError(name, f"{name} needs a value")
         return DesignSettings(
             kind=self.kind, order=self.order, fs=self.fs, window=self.window,
             cutoff=self.cutoff, T=self.T, N=self.N, kappa=self.kappa, mu=self.mu, q=self.q,
