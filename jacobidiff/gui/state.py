@@ -52,24 +52,24 @@ class DesignerState(param.Parameterized):
 
     kind: Any = param.Selector(objects=list(KINDS), default=_DEFAULT.kind,
                                doc="causal (on-line) or central (off-line) Jacobi design")
-    order = param.Integer(default=_DEFAULT.order, allow_None=True,
-                          doc="derivative order n")
-    fs = param.Number(default=_DEFAULT.fs, allow_None=True,
-                      doc="sampling rate (Hz)")
+    order: Any = param.Integer(default=_DEFAULT.order, allow_None=True,
+                               doc="derivative order n")
+    fs: Any = param.Number(default=_DEFAULT.fs, allow_None=True,
+                           doc="sampling rate (Hz)")
     window: Any = param.Selector(objects=list(WINDOW_MODES), default=_DEFAULT.window,
                                  doc="choose the window by cutoff (Hz), T (s) or N (intervals)")
-    cutoff = param.Number(default=_DEFAULT.cutoff, allow_None=True,
-                          doc="target -3dB cutoff (Hz)")
-    T = param.Number(default=_DEFAULT.T, allow_None=True,
-                     doc="window length (s)")
-    N = param.Integer(default=_DEFAULT.N, allow_None=True,
-                      doc="window length (sampling intervals)")
-    kappa = param.Number(default=_DEFAULT.kappa, allow_None=True,
-                         doc="weight exponent at the newest end")
-    mu = param.Number(default=_DEFAULT.mu, allow_None=True,
-                      doc="weight exponent at the oldest end")
-    q = param.Integer(default=_DEFAULT.q, allow_None=True,
-                      doc="truncation order")
+    cutoff: Any = param.Number(default=_DEFAULT.cutoff, allow_None=True,
+                               doc="target -3dB cutoff (Hz)")
+    T: Any = param.Number(default=_DEFAULT.T, allow_None=True,
+                          doc="window length (s)")
+    N: Any = param.Integer(default=_DEFAULT.N, allow_None=True,
+                           doc="window length (sampling intervals)")
+    kappa: Any = param.Number(default=_DEFAULT.kappa, allow_None=True,
+                              doc="weight exponent at the newest end")
+    mu: Any = param.Number(default=_DEFAULT.mu, allow_None=True,
+                           doc="weight exponent at the oldest end")
+    q: Any = param.Integer(default=_DEFAULT.q, allow_None=True,
+                           doc="truncation order")
     xi = param.String(default=_DEFAULT.xi, doc="'optimal' or delay ratio in [0, 1]")
     rule: Any = param.Selector(objects=list(RULES), default=_DEFAULT.rule,
                                doc="discretization rule")
