@@ -175,7 +175,8 @@ class StreamBank:
         self._need = np.array([g.size for g in taps])  # samples each output needs
         self._width = math.prod(self._shape)
         self._out_shape = (len(fl), *self._shape)
-        self._vector = len(self._shape) <= 1  # one sample is a 0-D or 1-D array
+        # one sample is a short vector: checked element by element (faster than a ufunc)
+        self._vector = len(self._shape) == 1 and self._width <= 64
         self.reset()
 
     # --- description ------------------------------------------------------------------
@@ -268,7 +269,7 @@ class StreamBank:
         """
         x = sample
         if not (self._vector and type(x) is np.ndarray and x.dtype is _F64
-                and x.shape == self._shape and np.isfinite(x).all()):
+                and x.shape == self._shape and all(map(math.isfinite, x.tolist()))):
             x = self._sample(sample)  # converts, or raises naming the problem
         ring = self._ring
         ring.append(x)
