@@ -489,7 +489,7 @@ def test_simulate_bad_option_subprocess() -> None:
 
 def test_help_of_every_command() -> None:
     for command, needle in (("identify", "--position"), ("simulate", "--snr-kind"),
-                            ("reproduce", "--quiet")):
+                            ("reproduce", "--scheduler"), ("montecarlo", "--differentiators")):
         proc = _robid(command, "--help")
         assert proc.returncode == 0 and needle in proc.stdout, proc.stderr
     assert "examples:" in _robid("simulate", "--help").stdout
@@ -551,3 +551,81 @@ def test_csv_columns_read_back_exactly(names: list[str], rows: int,
     assert list(cols) == names
     for j, name in enumerate(names):
         np.testing.assert_array_equal(cols[name], values.reshape(rows, len(names))[:, j])
+
+
+# --- montecarlo and the seeded reproduce -------------------------------------------------
+
+_TINY_GRID = ("--robot", "1r", "--models", "idim,power", "--differentiators", "butterworth",
+              "--snr-db", "20,40", "--duration", "8")
+
+
+def test_montecarlo_grid_json_is_the_library_summary(capsys: pytest.CaptureFixture[str]
+                                                     ) -> None:
+    from robid.montecarlo import Grid, run
+
+    out = _json(_in_process(capsys, "montecarlo", "grid", *_TINY_GRID, "--seeds", "3",
+                            "--root-seed", "11", "--scheduler", "serial", "--json"))
+    lib = run(Grid(robot="1r", models=("idim", "power"), differentiators=("butterworth",),
+                   snr_db=(20.0, 40.0), duration=8.0), seeds=3, root_seed=11)
+    assert out == json.loads(lib.to_json())
+    assert out["groups"][0] == "idim/butterworth/20dB" and len(out["summary"]) == 12
+    table = _in_process(capsys, "montecarlo", "grid", *_TINY_GRID, "--seeds", "3",
+                        "--root-seed", "11", "--scheduler", "serial")
+    assert table.returncode == 0 and table.stdout == lib.table() + "\n"
+
+
+def test_montecarlo_list(capsys: pytest.CaptureFixture[str]) -> None:
+    proc = _in_process(capsys, "montecarlo", "--list")
+    assert proc.returncode == 0
+    names = [line.split("\t")[0] for line in proc.stdout.splitlines()]
+    assert names == ["didim", "noisy-4.2-4.3", "payload-4r", "table-2.1", "grid"]
+
+
+@pytest.mark.parametrize("args, match", [
+    (("montecarlo", "table-2.1", "--scheduler", "threads"),
+     "argument --scheduler: scheduler must be serial, local or tcp://HOST:PORT, got 'threads'"),
+    (("montecarlo", "table-2.1", "--seeds", "0"), "seeds must be an integer in [1, 1000000]"),
+    (("montecarlo", "table-2.1", "--root-seed", "-4"), "root_seed must be a non-negative"),
+    (("montecarlo", "pendulum"), "'pendulum' is not a noisy study; available: didim"),
+    (("montecarlo", "table-2.1", "--robot", "2r"), "--robot applies to the grid, not to"),
+    (("montecarlo", "grid", "--models", "idim,dnn"), "grid: models must be distinct values"),
+    (("montecarlo", "grid", "--snr-db", "30,x"), "--snr-db must be comma-separated numbers"),
+    (("montecarlo", "grid", "--fs", "1"), "grid: fs must be a sampling rate in [10, 1e5] Hz"),
+    (("montecarlo",), "give a noisy study NAME, grid, or --list"),
+    (("montecarlo", "grid", "--list"), "not both"),
+    (("montecarlo", "grid", "--scheduler", "local", "--workers", "0", "--seeds", "2"),
+     "n_workers must be an integer in [1, 256]"),
+    (("reproduce", "pendulum", "--seeds", "3"),
+     "--seeds and --scheduler apply to the studies that repeat over noise seeds"),
+    (("reproduce", "didim", "--scheduler", "local"), "its Monte-Carlo over seeds: robid "
+                                                     "montecarlo didim"),
+    (("reproduce", "table-2.1", "--scheduler", "tcp://"), "argument --scheduler"),
+])
+def test_montecarlo_bad_options(capsys: pytest.CaptureFixture[str], args: tuple[str, ...],
+                                match: str) -> None:
+    _fails_cleanly(_in_process(capsys, *args), match)
+
+
+def test_montecarlo_subprocess_on_a_local_cluster(tmp_path: Path) -> None:
+    """The default scheduler (a LocalCluster, here of 2 workers) from a real process: the
+    same JSON as the serial run."""
+    pytest.importorskip("distributed", reason="dask.distributed is not installed ([dask])")
+    args = ("montecarlo", "grid", *_TINY_GRID, "--seeds", "2", "--json", "--quiet")
+    local = _json(_robid(*args, "--workers", "2"))
+    serial = _json(_robid(*args, "--scheduler", "serial"))
+    assert local["scheduler"] == "local (2 workers)" and serial["scheduler"] == "serial"
+    assert local["samples"] == serial["samples"] and local["summary"] == serial["summary"]
+
+
+def test_reproduce_with_spawned_seeds_is_the_montecarlo_run(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    from robid.montecarlo import run
+    from robid.reproduce import STUDIES
+
+    out = _json(_in_process(capsys, "reproduce", "table-2.1", "--quick", "--seeds", "2",
+                            "--root-seed", "3", "--json"))
+    assert out["n_seeds"] == 2 and out["seeds"] == "numpy.random.SeedSequence(3).spawn(2)"
+    mc = run(STUDIES["table-2.1"], seeds=2, root_seed=3, quick=True)
+    for k, row in enumerate(out["rows"]):
+        assert row["mf_mean"] == float(mc.samples[:, 0, k].mean())
+        assert row["idim_variance"] == float(mc.samples[:, 1, k].var(ddof=1))
