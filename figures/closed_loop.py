@@ -51,7 +51,7 @@ class Loop:
     seed: int = 3
 
     def differentiator(self) -> FIRFilter:
-        """Causal first derivative, exact on cubics, 20 ms window (delay 5.7 ms)."""
+        """Causal first derivative, exact on cubics, 20 ms window (delay 6.7 ms)."""
         return CausalJacobi(order=1, kappa=2, mu=2, q=1, T=0.02).fir(self.fs, rule="exact")
 
     def plant(self) -> tuple[NDArray[np.float64], ...]:

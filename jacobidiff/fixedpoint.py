@@ -146,18 +146,32 @@ class QuantizedFilter:
         v = self.source.taps / self.derivative_scale * self.scale
         return float(np.sqrt(np.mean((self.coefficients - v) ** 2)))
 
+    def _exact_moment(self, m: int) -> Fraction:
+        """``sum_k c_k (lag - k)^m / scale`` in rational arithmetic (float32: taps exactly)."""
+        lag = _rational_lag(self.source.lag_samples) or Fraction(self.source.lag_samples)
+        coeffs = [Fraction(v) for v in self.coefficients.tolist()]
+        total = sum((c * (lag - k) ** m for k, c in enumerate(coeffs)), Fraction(0))
+        if self.dtype == "float32":
+            return total
+        return total / (Fraction(self.scale_multiplier) * Fraction(2) ** self.shift)
+
     @property
     def dc_gain_error(self) -> float:
-        """Response to ``x = 1`` minus the ideal (``1`` for ``n = 0``, else 0), in ``s^-n``."""
-        return float(np.sum(self.filter.taps)) - (1.0 if self.filter.order == 0 else 0.0)
+        """Response to ``x = 1`` minus the ideal (``1`` for ``n = 0``, else 0), in ``s^-n``.
+
+        Computed in exact arithmetic from the stored taps, so an exact moment gives 0.
+        """
+        ideal = 1 if self.filter.order == 0 else 0
+        return float((self._exact_moment(0) - ideal) * Fraction(self.derivative_scale))
 
     @property
     def ramp_gain_error(self) -> float:
-        """Response to the ramp ``x = t - t_est`` minus the ideal (``1`` for ``n = 1``)."""
+        """Response to the ramp ``x = t - t_est`` minus the ideal (``1`` for ``n = 1``), in
+        ``s^(1-n)``; exact arithmetic as :attr:`dc_gain_error`."""
         f = self.filter
-        lag = f.lag_samples
-        value = float(np.sum(f.taps * (lag - np.arange(f.ntaps)))) / f.fs
-        return value - (1.0 if f.order == 1 else 0.0)
+        ideal = 1 if f.order == 1 else 0
+        value = self._exact_moment(1) * Fraction(self.derivative_scale) / Fraction(f.fs)
+        return float(value - ideal)
 
     @property
     def noise_l1(self) -> float:

@@ -238,3 +238,17 @@ def test_bad_filters() -> None:
         quantize(FIRFilter([1j, 1.0], fs=1.0, order=0, delay=0.0), "q15")
     with pytest.raises(ValueError, match="zero"):
         quantize(FIRFilter([0.0, 0.0], fs=1.0, order=0, delay=0.0), "q15")
+
+
+def test_docs_quantization_table_is_current() -> None:
+    """The rounding vs moment-preserving table of docs/deploying.md is what the code gives."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "figures" / "quantization_table.py"
+    spec = importlib.util.spec_from_file_location("quantization_table", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.current() == module.table_markdown(), (
+        "docs/deploying.md is stale: run .venv/bin/python figures/quantization_table.py")
