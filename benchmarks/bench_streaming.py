@@ -115,7 +115,7 @@ def single_filter_rows(rounds: int) -> list[tuple[int, dict[str, float]]]:
         }
         for run in methods.values():  # warm up, and fill every window
             run(2 * ntaps)
-        rows.append((ntaps, interleaved(methods, 500, rounds)))
+        rows.append((ntaps, interleaved(methods, 200, rounds)))
     return rows
 
 
@@ -167,19 +167,19 @@ def bank_row(rounds: int) -> tuple[StreamBank, dict[str, float]]:
         "3 x lfilter zi": over(lfilters), "3 x FIRStream chunk": over(fir_streams)}
     for run in methods.values():
         run(2 * n)
-    return bank, interleaved(methods, 500, rounds)
+    return bank, interleaved(methods, 200, rounds)
 
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--no-write", action="store_true", help="print only")
-    ap.add_argument("--rounds", type=int, default=41, help="interleaved rounds (default 41)")
+    ap.add_argument("--rounds", type=int, default=101, help="interleaved rounds (default 101)")
     args = ap.parse_args(argv)
     us = 1e6
     rows = single_filter_rows(args.rounds)
     lines = ["## Streaming: per-sample cost (`python benchmarks/bench_streaming.py`)", "",
              f"Machine: {machine_line()}.", "",
-             f"Median over {args.rounds} interleaved rounds of 500 pushes (one process). "
+             f"Median over {args.rounds} interleaved rounds of 200 pushes (one process). "
              "Goal (issue 13): scalar push <= 2 us for 1001 taps and within 2x of the numpy "
              "ring buffer.", "",
              "| taps | FIRStream.push(float) | push(np.array([v])) | numpy ring | "
