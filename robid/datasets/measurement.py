@@ -94,22 +94,33 @@ class Measurement(UniformlySampled):
     tau : array_like, same shape as ``q``
         Measured joint forces or torques (the left-hand side of the inverse dynamic
         model), in ``tau_units``.
-    q_units, tau_units : tuple of str
-        Units per joint, e.g. ``("m",)`` and ``("N",)`` for a prismatic joint,
-        ``("rad",)`` and ``("N m",)`` for a revolute one.
+    q_units, tau_units : tuple of str, optional
+        Units per joint. Default: revolute joints, ``"rad"`` and ``"N m"`` for every
+        joint; a prismatic joint passes its own, e.g. ``("m",)`` and ``("N",)``.
     name : str, optional
         Label used in tables and plots.
 
     Notes
     -----
     ``q`` and ``tau`` are stored as 2-D arrays with time on axis 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from robid.datasets import Measurement
+    >>> t = np.arange(100) / 100.0
+    >>> m = Measurement(t, np.zeros((100, 2)), np.zeros((100, 2)))
+    >>> m.q_units, m.tau_units
+    (('rad', 'rad'), ('N m', 'N m'))
+    >>> Measurement(t, np.zeros(100), np.zeros(100), q_units=("m",), tau_units=("N",)).q_units
+    ('m',)
     """
 
     t: NDArray[np.float64]
     q: NDArray[np.float64]
     tau: NDArray[np.float64]
-    q_units: tuple[str, ...]
-    tau_units: tuple[str, ...]
+    q_units: tuple[str, ...] | None = None
+    tau_units: tuple[str, ...] | None = None
     name: str = ""
 
     def __post_init__(self) -> None:
@@ -119,6 +130,10 @@ class Measurement(UniformlySampled):
         tau = _column_block("tau", self.tau, t.size)
         if tau.shape != q.shape:
             raise ValueError(f"tau must have the shape of q {q.shape}, got {tau.shape}")
+        defaults = {"q_units": ("rad",) * q.shape[1], "tau_units": ("N m",) * q.shape[1]}
+        for label in defaults:
+            if getattr(self, label) is None:
+                object.__setattr__(self, label, defaults[label])
         for label, units in (("q_units", self.q_units), ("tau_units", self.tau_units)):
             if not isinstance(units, tuple) or len(units) != q.shape[1] or not all(
                     isinstance(u, str) for u in units):
