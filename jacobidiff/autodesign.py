@@ -425,14 +425,15 @@ def _proxy(req: Request, st: _Stack, T: NDArray[np.float64],
     # mse
     nu = st.nu
     dnu = float(nu[1] - nu[0])
-    inside = nu[None, :] <= (req.fs * T / 2.0)[:, None]
-    f = nu[None, :] / T[:, None]
+    # cell masses of the densities around each normalized frequency (fs/2 clips them)
+    lo = (nu[None, :] - dnu / 2) / T[:, None]
+    hi = (nu[None, :] + dnu / 2) / T[:, None]
     total = req.noise.white * white_gain
-    sig = np.where(inside, req.signal.psd(f, req.fs), 0.0)
-    total = total + scale / T * dnu * np.sum(st.err2 * sig, axis=1)
+    sig = req.signal.cell_mass(lo, hi, req.fs)
+    total = total + scale * np.einsum("ij,ij->i", st.err2, sig)
     if req.noise.density is not None:
-        col = np.where(inside, req.noise.coloured(f), 0.0)
-        total = total + scale / T * dnu * np.sum(st.gain2 * col, axis=1)
+        col = req.noise.cell_mass(lo, hi, req.fs, white=False)
+        total = total + scale * np.einsum("ij,ij->i", st.gain2, col)
     for spec, curve in ((req.signal, st.err2), (req.noise, st.gain2)):
         for fl, power in spec.lines:
             if fl > req.fs / 2:

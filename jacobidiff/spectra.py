@@ -48,6 +48,10 @@ Density = Callable[[NDArray[np.float64]], NDArray[np.float64]]
 #: Lags sampled along each edge zone when the boundary estimators' errors are summed; the
 #: per-lag MSE is interpolated (in log scale) between them.
 EDGE_LAG_SAMPLES = 17
+#: Bins of the running median that estimates the noise inside the band (Welch models).
+_RUNNING_MEDIAN = 25
+#: Points of the fine grid on which a density's running integral is tabulated.
+_CUMULATIVE_POINTS = 32769
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +68,17 @@ class Spectrum:
         ``(frequency Hz, mean power units²)`` of sinusoidal components.
     label : str
         Description used in tables.
+    nodes : tuple of float
+        Frequencies (Hz) where ``density`` has kinks or narrow features (a table's grid, a
+        band edge); the integrals resolve them.
+
+    Notes
+    -----
+    Integrals against the model are computed cell by cell: a filter's squared error at
+    a frequency grid point times the **mass** of the density over the grid cell around it
+    (from the density's running integral on a fine grid joined with ``nodes``). So narrow
+    features — the lines a Welch periodogram smears over a few bins — keep their power
+    whatever the grid.
 
     Examples
     --------
@@ -77,6 +92,7 @@ class Spectrum:
     density: Density | None = None
     lines: tuple[tuple[float, float], ...] = ()
     label: str = field(default="spectrum")
+    nodes: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "white", check.real("white", self.white, low=0.0))
@@ -105,11 +121,37 @@ class Spectrum:
                              "shape as its frequency argument")
         return values
 
-    def variance(self, fs: float, points: int = 8193) -> float:
+    def variance(self, fs: float) -> float:
         """Total power (units²) up to ``fs/2``."""
-        f = np.linspace(0.0, fs / 2.0, points)
-        return float(self.white + np.trapezoid(self.coloured(f), f)
+        return float(self.white + self._cumulative(fs)[1][-1]
                      + sum(p for fl, p in self.lines if fl <= fs / 2.0))
+
+    def _cumulative(self, fs: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Running integral of the coloured density on ``[0, fs/2]`` (cached per rate)."""
+        cache: dict[float, tuple[NDArray[np.float64], NDArray[np.float64]]]
+        cache = self.__dict__.setdefault("_cum_cache", {})
+        if fs not in cache:
+            grid = np.linspace(0.0, fs / 2.0, _CUMULATIVE_POINTS)
+            if self.nodes:
+                extra = np.asarray(self.nodes, dtype=float)
+                grid = np.union1d(grid, extra[(extra > 0) & (extra < fs / 2.0)])
+            values = self.coloured(grid)
+            cum = np.concatenate([[0.0], np.cumsum(np.diff(grid) * (values[1:] + values[:-1])
+                                                   / 2.0)])
+            cache[fs] = (grid, cum)
+        return cache[fs]
+
+    def cell_mass(self, lo: ArrayLike, hi: ArrayLike, fs: float, *,
+                  white: bool = True) -> NDArray[np.float64]:
+        """Power (units²) of the white part (unless ``white=False``) and the density between
+        ``lo`` and ``hi`` (Hz, clipped to ``[0, fs/2]``), elementwise; lines excluded."""
+        a = np.clip(np.asarray(lo, dtype=float), 0.0, fs / 2.0)
+        b = np.clip(np.asarray(hi, dtype=float), 0.0, fs / 2.0)
+        out = (2.0 * self.white / fs if white else 0.0) * (b - a)
+        if self.density is not None:
+            grid, cum = self._cumulative(fs)
+            out = out + (np.interp(b, grid, cum) - np.interp(a, grid, cum))
+        return np.asarray(out)
 
     def __add__(self, other: Spectrum) -> Spectrum:
         if not isinstance(other, Spectrum):
@@ -121,7 +163,8 @@ class Spectrum:
             def dens(f: NDArray[np.float64], a: Density = a, b: Density = b) -> NDArray[np.float64]:
                 return np.asarray(a(f), dtype=float) + np.asarray(b(f), dtype=float)
         return Spectrum(white=self.white + other.white, density=dens,
-                        lines=self.lines + other.lines, label=f"{self.label} + {other.label}")
+                        lines=self.lines + other.lines, label=f"{self.label} + {other.label}",
+                        nodes=tuple(sorted(set(self.nodes) | set(other.nodes))))
 
 
 def white_noise(sigma: float) -> Spectrum:
@@ -142,7 +185,7 @@ def band_limited(cutoff: float, density: float = 1.0) -> Spectrum:
     def flat(f: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.where(np.asarray(f) <= fc, level, 0.0)
 
-    return Spectrum(density=flat, label=f"flat to {fc:g} Hz")
+    return Spectrum(density=flat, label=f"flat to {fc:g} Hz", nodes=(fc, fc * (1 + 1e-12)))
 
 
 def tabulated(f_hz: ArrayLike, psd: ArrayLike, label: str = "tabulated") -> Spectrum:
@@ -164,7 +207,7 @@ def tabulated(f_hz: ArrayLike, psd: ArrayLike, label: str = "tabulated") -> Spec
     def interp(x: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.interp(x, f, p, left=0.0, right=0.0)
 
-    return Spectrum(density=interp, label=label)
+    return Spectrum(density=interp, label=label, nodes=tuple(float(v) for v in f))
 
 
 def sinusoids(components: ArrayLike) -> Spectrum:
@@ -197,15 +240,21 @@ def estimate_spectra(x: ArrayLike, fs: float, cutoff: float, *,
                      axis: int = -1) -> tuple[Spectrum, Spectrum]:
     """Signal and noise models of a record from its Welch periodogram.
 
-    Welch: Hann segments of ``min(n, max(256, n // 4))`` samples (at most 8192), 50 %
-    overlap, mean removed per segment, averaged over every non-time axis. The **noise
-    floor** is the median of the periodogram above ``max(2 cutoff, fs/4)`` (or above
-    ``cutoff`` when that band is empty), corrected for the median of the chi-square law of
-    a Welch average (Wilson–Hilferty). Then:
+    Welch: Blackman–Harris segments (sidelobes below -92 dB, so strong signal lines do
+    not leak into the noise floor) of ``min(n, max(256, n // 4))`` samples (at most 8192), 50 %
+    overlap, mean removed per segment, averaged over every non-time axis; ``P(f)`` below.
+    The **floor** is the median of ``P`` above ``max(2 cutoff, fs/4)`` (or above ``cutoff``
+    when that band is empty), corrected for the median of the chi-square law of a Welch
+    average (Wilson–Hilferty). Then:
 
-    * noise = white noise at the floor + the periodogram's excess over the floor
-      **above** ``cutoff`` (disturbances such as a 200 Hz tone);
-    * signal = the periodogram's excess over the floor **below** ``cutoff``.
+    * noise density: ``P(f)`` above ``cutoff`` (the floor and disturbances such as a 200 Hz
+      tone); inside the band, a running median of ``P`` over 25 bins (corrected alike),
+      capped at the floor — the median steps over narrow signal lines and follows a
+      coloured noise;
+    * signal density: ``P`` minus the noise density inside the band (clipped at 0), zero
+      above ``cutoff``.
+
+    The noise model's white part is the smallest noise density, the rest is tabulated.
 
     Parameters
     ----------
@@ -231,9 +280,11 @@ def estimate_spectra(x: ArrayLike, fs: float, cutoff: float, *,
     >>> t = np.arange(5000) / 1000.0
     >>> sig, noi = estimate_spectra(np.sin(2 * np.pi * 5 * t) + 0.1 * rng.normal(size=t.size),
     ...                             1000.0, 20.0)
-    >>> round(float(np.sqrt(noi.white)), 2), round(sig.variance(1000.0), 1)
+    >>> level = noi.cell_mass(0.0, 500.0, 1000.0)  # noise power up to fs/2
+    >>> round(float(np.sqrt(level)), 2), round(sig.variance(1000.0), 1)
     (0.1, 0.5)
     """
+    from scipy import ndimage
     from scipy import signal as sps
 
     fs = check.real("fs", fs, low=0.0, low_open=True)
@@ -242,7 +293,7 @@ def estimate_spectra(x: ArrayLike, fs: float, cutoff: float, *,
     series = np.moveaxis(arr, axis, -1).reshape(-1, arr.shape[axis])
     n = series.shape[-1]
     nperseg = int(min(n, max(256, n // 4), 8192))
-    f, p = sps.welch(series, fs=fs, window="hann", nperseg=nperseg, noverlap=nperseg // 2,
+    f, p = sps.welch(series, fs=fs, window="blackmanharris", nperseg=nperseg, noverlap=nperseg // 2,
                      detrend="constant", axis=-1)
     psd = np.mean(p, axis=0)
     segments = max(1, 1 + (n - nperseg) // (nperseg - nperseg // 2))
@@ -254,13 +305,18 @@ def estimate_spectra(x: ArrayLike, fs: float, cutoff: float, *,
         high = f >= f[-1]
     median_ratio = (1.0 - 2.0 / (9.0 * dof)) ** 3  # median of chi2_dof / dof
     floor = float(np.median(psd[high])) / median_ratio
-    excess = np.maximum(psd - floor, 0.0)
     above = f > fc
-    noise_col = np.where(above, excess, 0.0)
-    signal_col = np.where(above, 0.0, excess)
-    noise = Spectrum(white=floor * fs / 2.0, label="Welch noise")
-    if np.any(noise_col > 0):
-        noise = noise + tabulated(f, noise_col, label="Welch excess")
+    # noise inside the band: a running median (it steps over narrow signal lines and follows
+    # a coloured noise), never above the floor measured beyond the band
+    width = int(min(_RUNNING_MEDIAN, max(1, np.count_nonzero(~above)) // 2 * 2 + 1))
+    local = ndimage.median_filter(psd, size=width, mode="nearest") / median_ratio
+    noise_density = np.where(above, psd, np.minimum(local, floor))
+    signal_col = np.where(above, 0.0, np.maximum(psd - noise_density, 0.0))
+    base = float(np.min(noise_density))
+    noise = Spectrum(white=base * fs / 2.0, label="Welch noise")
+    rest = noise_density - base
+    if np.any(rest > 0):
+        noise = noise + tabulated(f, rest, label="Welch noise shape")
     return tabulated(f, signal_col, label="Welch signal"), noise
 
 
@@ -281,21 +337,19 @@ def tap_mse(taps: NDArray[np.float64], lags: ArrayLike, fs: float, order: int,
     f = k * fs / m
     resp = np.fft.rfft(h, n=m, axis=-1) * np.exp(2j * np.pi * np.outer(lag, k) / m)
     ideal = (2j * np.pi * f) ** order
+    half = fs / m / 2.0
     total = np.zeros(h.shape[0])
     if signal is not None:
-        total += _integral(np.abs(resp - ideal) ** 2, signal.psd(f, fs), f)
+        mass = signal.cell_mass(f - half, f + half, fs)
+        total += np.einsum("ij,j->i", np.abs(resp - ideal) ** 2, mass)
         total += _lines(h, lag, fs, order, signal, ideal=True)
     if noise is not None:
         total += noise.white * np.einsum("ij,ij->i", h, h)
         if noise.density is not None:
-            total += _integral(np.abs(resp) ** 2, noise.coloured(f), f)
+            mass = noise.cell_mass(f - half, f + half, fs, white=False)
+            total += np.einsum("ij,j->i", np.abs(resp) ** 2, mass)
         total += _lines(h, lag, fs, order, noise, ideal=False)
     return total
-
-
-def _integral(values: NDArray[np.float64], density: NDArray[np.float64],
-              f: NDArray[np.float64]) -> NDArray[np.float64]:
-    return np.asarray(np.trapezoid(values * density, f, axis=-1))
 
 
 def _lines(h: NDArray[np.float64], lag: NDArray[np.float64], fs: float, order: int,
