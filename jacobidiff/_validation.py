@@ -25,6 +25,8 @@ MAX_TAPS = 10**7
 #: Largest ``|log10|`` of a scale factor such as ``fs**order`` or ``T**p``: far enough
 #: inside the float64 range (1e±308) that the kernel's own constants still fit.
 MAX_LOG10_SCALE = 150.0
+#: Smallest sampling rate in Hz (and ``1 / MIN_RATE`` the largest).
+MIN_RATE = 1e-300
 
 
 def real(name: str, value: Any, *, low: float | None = None, high: float | None = None,
@@ -32,7 +34,11 @@ def real(name: str, value: Any, *, low: float | None = None, high: float | None 
     """Return ``value`` as a finite float inside the given range, or raise."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a real number, got {value!r} ({type(value).__name__})")
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:  # an int beyond the float range
+        raise ValueError(f"{name} must be finite, got an integer of {len(str(abs(int(value))))} "
+                         "digits") from None
     if not math.isfinite(v):
         raise ValueError(f"{name} must be finite, got {v!r}")
     lo_ok = low is None or (v > low if low_open else v >= low)
@@ -149,3 +155,53 @@ def scale_exponent(what: str, base_name: str, base: float, power: float) -> None
             f"1e{power * math.log10(base):+.0f}, outside the supported range "
             f"1e±{MAX_LOG10_SCALE:g} (need |{power:g} * log10({base_name})| <= "
             f"{MAX_LOG10_SCALE:g}); rescale the time unit")
+
+
+def sampling_rate(value: Any, *, order: int = 0) -> float:
+    """A sampling rate ``fs`` in Hz in ``[MIN_RATE, 1 / MIN_RATE]``, with ``fs**order``
+    inside ``10**±MAX_LOG10_SCALE`` (the scale of an ``order``-th derivative's taps)."""
+    fs = real("fs", value, low=0.0, low_open=True)
+    if not MIN_RATE <= fs <= 1.0 / MIN_RATE:
+        raise ValueError(f"fs must be in [{MIN_RATE:g}, {1.0 / MIN_RATE:g}] Hz (so that the "
+                         f"sampling period and window lengths are finite), got {fs!r}")
+    scale_exponent("the taps scale as fs**order", "fs", fs, order)
+    return fs
+
+
+def cutoff_frequency(value: Any, fs: float, *, max_taps: int = MAX_TAPS) -> float:
+    """A cutoff in Hz in ``[fs / max_taps, fs / 2)``.
+
+    Below ``fs / max_taps`` the window of any differentiator with that cutoff (about
+    ``fs / cutoff`` samples or more) would exceed ``max_taps`` taps, so the request is
+    rejected before a search starts.
+    """
+    fc = real("cutoff", value, low=0.0, high=fs / 2, low_open=True, high_open=True)
+    if fc < fs / max_taps:
+        raise ValueError(f"cutoff={fc!r} Hz at fs={fs!r} Hz needs a window of about "
+                         f"fs/cutoff = {fs / fc:.3g} samples or more, beyond max_taps={max_taps}; "
+                         f"need cutoff >= fs/max_taps = {fs / max_taps:.6g} Hz")
+    return fc
+
+
+#: Largest finite float64.
+FLOAT_MAX = float(np.finfo(np.float64).max)
+
+
+def within_gain(name: str, x: NDArray[Any], gain: float) -> None:
+    """Raise unless ``max|x| * gain <= FLOAT_MAX``.
+
+    ``gain`` is the filter's ``sum |h|``: below this bound no partial sum of a convolution
+    can overflow, so finite samples always give finite estimates.
+    """
+    if not gain > 0:
+        return
+    peak = float(np.max(np.abs(x), initial=0.0))
+    if peak > FLOAT_MAX / gain:
+        raise ValueError(f"{name} reaches {peak:.3g}: with the filter's gain sum|h| = "
+                         f"{gain:.3g} the estimates could exceed the float64 maximum; rescale "
+                         f"{name} to |{name}| <= {FLOAT_MAX / gain:.3g}")
+
+
+def gain_limit(gain: float) -> float:
+    """Largest ``|sample|`` accepted by :func:`within_gain` for a filter of ``gain``."""
+    return FLOAT_MAX / gain if gain > 0 else FLOAT_MAX

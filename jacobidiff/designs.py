@@ -50,7 +50,8 @@ def optimal_xi(order: int, kappa: float, mu: float, q: int) -> float:
     return float(shifted_jacobi_roots(q + 1, mu + order, kappa + order)[0])
 
 
-def _window_intervals(T: float | None, N: int | None, fs: float, max_taps: int) -> int:
+def _window_intervals(T: float | None, N: int | None, fs: float,
+                      max_taps: int = check.MAX_TAPS) -> int:
     if N is not None:
         return N
     assert T is not None
@@ -124,7 +125,7 @@ class _JacobiBase:
 
     def n_intervals(self, fs: float) -> int:
         """Window length in sampling intervals at ``fs`` (``T * fs``, checked to be whole)."""
-        fs = check.real("fs", fs, low=0.0, low_open=True)
+        fs = check.sampling_rate(fs)
         return _window_intervals(self.T, self.N, fs, self.max_taps)
 
     def window(self, fs: float) -> float:
@@ -133,9 +134,9 @@ class _JacobiBase:
 
     # --- realization -------------------------------------------------------------------
     def _realize(self, fs: float, rule: str, lead: int, label: str) -> FIRFilter:
-        fs = check.real("fs", fs, low=0.0, low_open=True)
+        fs = check.sampling_rate(fs)
         rule = check.choice("rule", rule, RULES)
-        check.scale_exponent("the taps scale as fs**order", "fs", fs, self.order)
+        check.sampling_rate(fs, order=self.order)
         n_int = self.n_intervals(fs)
         degree = self.exactness_degree
         ntaps = n_int if rule == "midpoint" else n_int + 1
@@ -269,7 +270,7 @@ class CausalJacobi(_JacobiBase):
         FIRFilter
             Causal filter; ``delay = T xi`` (minus ``Ts/2`` for ``"midpoint"``).
         """
-        fs = check.real("fs", fs, low=0.0, low_open=True)
+        fs = check.sampling_rate(fs)
         xi_txt = f"xi={self._xi_value:.4g}"
         label = (f"causal Jacobi n={self.order} κ={self.kappa:g} μ={self.mu:g} q={self.q} "
                  f"T={self.window(fs):g}s {xi_txt} ({rule})")
@@ -314,7 +315,7 @@ class CentralJacobi(_JacobiBase):
         See :meth:`CausalJacobi.fir` for the rules (``"midpoint"`` is not offered: its
         taps sit between samples, so the centre would not be a sample).
         """
-        fs = check.real("fs", fs, low=0.0, low_open=True)
+        fs = check.sampling_rate(fs)
         n_int = self.n_intervals(fs)
         if n_int % 2:
             raise ValueError(f"a central differentiator needs an even number of sampling "

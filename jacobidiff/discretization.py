@@ -146,9 +146,14 @@ class WeightedFit:
         """Fit each window (last axis: ``ntaps`` samples, newest first); estimates at ``lags``.
 
         Costs ``O(ntaps * degree)`` per window whatever the number of lags, so boundary
-        estimates of long filters never form a ``lags x ntaps`` tap matrix.
+        estimates of long filters never form a ``lags x ntaps`` tap matrix. The windows are
+        scaled by a power of two (exact) so that samples near the float64 limit do not
+        overflow inside the fit; estimates beyond that limit raise ``ValueError``.
         """
         q, r = self._qr
+        peak = float(np.max(np.abs(windows), initial=0.0))
+        exponent = int(np.frexp(peak)[1]) if peak > 0 else 0
+        windows = np.ldexp(windows, -exponent)
 
         def fit(values: NDArray[np.float64]) -> NDArray[np.float64]:
             proj = (values * self._sw) @ q
@@ -158,7 +163,12 @@ class WeightedFit:
 
         coef = fit(windows)
         coef += fit(windows - coef @ self._design.T)  # iterative refinement of the fit
-        return np.asarray(coef @ self._targets(lags).T)
+        scaled = coef @ self._targets(lags).T
+        top = float(np.max(np.abs(scaled), initial=0.0))
+        if top > 0 and int(np.frexp(top)[1]) + exponent > 1024:
+            raise ValueError(f"boundary estimates reach about 2^{int(np.frexp(top)[1]) + exponent}"
+                             f", beyond the float64 range (samples up to {peak:.3g}): rescale x")
+        return np.asarray(np.ldexp(scaled, exponent))
 
 
 def weighted_fit_taps(weights: NDArray[np.float64], order: int, degree: int,

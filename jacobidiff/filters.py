@@ -265,6 +265,7 @@ class FIRFilter(Filter):
         if adapter is not None:
             return adapter.apply(self, x, axis, edges)
         arr = check.signal("x", x, axis=axis)
+        check.within_gain("x", arr, float(np.sum(np.abs(self.taps))))
         length = arr.shape[axis]
         first = self.ntaps - 1 - self.lead  # first output with a complete window
         stop = max(first, length - self.lead)  # one past the last one

@@ -11,7 +11,6 @@ rounding).
 
 from __future__ import annotations
 
-import math
 import numbers
 from typing import TYPE_CHECKING, Any, overload
 
@@ -32,7 +31,6 @@ _DIRECT_MAX_WORK = 32_768
 _LOOP_MAX_SAMPLES = 8
 
 _NAN = float("nan")
-_INF = float("inf")
 
 
 class DoubledRing:
@@ -143,10 +141,11 @@ class FIRStream:
     True
     """
 
-    __slots__ = ("_axis", "_fast", "_fir", "_n", "_pos", "_ring", "_rtaps", "_seen")
+    __slots__ = ("_axis", "_fast", "_fir", "_limit", "_n", "_pos", "_ring", "_rtaps", "_seen")
     _axis: int
     _fast: bool
     _fir: FIRFilter
+    _limit: float
     _n: int
     _pos: int
     _ring: NDArray[Any] | None
@@ -156,6 +155,8 @@ class FIRStream:
     def __init__(self, fir: FIRFilter, axis: int = -1) -> None:
         if isinstance(axis, bool) or not isinstance(axis, numbers.Integral):
             raise TypeError(f"axis must be an integer, got {axis!r}")
+        if not -64 <= axis < 64:  # numpy arrays have at most 64 dimensions
+            raise ValueError(f"axis must be in [-64, 63], got {axis}")
         self._fir = fir
         self._axis = int(axis)
         self._n = fir.ntaps
@@ -165,6 +166,8 @@ class FIRStream:
         self._pos = 0      # slot of the oldest sample of the window (next write slot)
         self._seen = 0
         self._fast = False  # the ring is real and single-channel: scalars take the fast path
+        # largest |sample| whose estimates cannot overflow (check.within_gain)
+        self._limit = check.gain_limit(float(np.sum(np.abs(fir.taps))))
 
     @property
     def filter(self) -> FIRFilter:
@@ -208,8 +211,9 @@ class FIRStream:
         if isinstance(chunk, float) and self._fast:
             # fast path: a real number into a real single-channel stream
             ring: NDArray[Any] = self._ring  # set when _fast
-            if not -_INF < chunk < _INF:  # NaN fails both comparisons
-                raise ValueError(f"chunk must be finite, got {chunk!r}")
+            if not -self._limit <= chunk <= self._limit:  # NaN fails both comparisons
+                raise ValueError(f"chunk must be finite with |chunk| <= {self._limit:.3g} "
+                                 f"(the filter's float64 range), got {chunk!r}")
             n = self._n
             i = self._pos
             ring[i] = chunk
@@ -235,12 +239,16 @@ class FIRStream:
         v = arr.item()
         if not np.isfinite(v):
             raise ValueError(f"chunk must be finite, got {v!r}")
+        if abs(v) > self._limit:
+            raise ValueError(f"chunk must satisfy |chunk| <= {self._limit:.3g} (the filter's "
+                             f"float64 range), got {v!r}")
         if self._ring is not None and self._ring.ndim != 1:
             raise ValueError(f"a scalar push needs a single-channel stream; earlier chunks "
                              f"have channel shape {self._ring.shape[:-1]}")
         dtype = np.complex128 if np.iscomplexobj(arr) else np.float64
         self._ensure_ring((), dtype)
-        return self.push(float(v)) if dtype is np.float64 else self._push_general(v)
+        # a complex ring (after a complex push) never takes the real fast path
+        return self.push(float(v)) if self._fast else self._push_general(v)
 
     def _push_general(self, v: complex) -> Any:
         ring = self._ring
@@ -274,7 +282,8 @@ class FIRStream:
                 and chunk.size <= _LOOP_MAX_SAMPLES and chunk.dtype == np.float64):
             # a few samples of a real single-channel signal: the scalar path, one by one
             values = chunk.tolist()
-            if all(map(math.isfinite, values)):  # else the full check below raises
+            limit = self._limit
+            if all(-limit <= v <= limit for v in values):  # else the full check below raises
                 n0 = self._seen
                 c = np.array([self.push(v) for v in values], dtype=self._rtaps.dtype)
                 skip = max(0, min(len(values), self._fir.lead - n0))
@@ -285,6 +294,8 @@ class FIRStream:
             arr = chunk  # already valid: skip the full check (it costs microseconds)
         else:
             arr = check.signal("chunk", chunk, axis=axis, min_length=0)
+        if arr.size and not float(np.max(np.abs(arr))) <= self._limit:  # cached sum|h|
+            check.within_gain("chunk", arr, float(np.sum(np.abs(self._fir.taps))))
         time_last = axis in (-1, arr.ndim - 1)
         if not time_last:
             arr = np.moveaxis(arr, axis, -1)

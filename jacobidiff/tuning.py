@@ -361,15 +361,15 @@ def design(order: int, cutoff: float, fs: float, kind: Kind = "causal",
     >>> auto.objective, len(auto.runners_up) >= 5, abs(auto.relative_error) < 0.05
     ('mse', True, True)
     """
-    order = check.integer("order", order, low=0)
-    fs = check.real("fs", fs, low=0.0, low_open=True)
-    target = check.real("cutoff", cutoff, low=0.0, high=fs / 2, low_open=True, high_open=True)
+    order = check.integer("order", order, low=0, high=check.MAX_ORDER)
+    fs = check.sampling_rate(fs, order=order)
+    target = check.cutoff_frequency(cutoff, fs)
     kind = check.choice("kind", kind, KINDS)  # type: ignore[assignment]
     rule = check.choice("rule", rule, RULES)
     objective = "mse" if minimize is None else check.choice("minimize", minimize, OBJECTIVES)
-    kappa_v = None if kappa is None else check.real("kappa", kappa, low=-1.0, low_open=True)
-    mu_v = None if mu is None else check.real("mu", mu, low=-1.0, low_open=True)
-    q_v = None if q is None else check.integer("q", q, low=0)
+    kappa_v = None if kappa is None else check.exponent("kappa", kappa)
+    mu_v = None if mu is None else check.exponent("mu", mu)
+    q_v = None if q is None else check.integer("q", q, low=0, high=check.MAX_Q)
     xi_v: float | str | None
     if xi is None or isinstance(xi, str):
         xi_v = None if xi is None else check.choice("xi", xi, ("optimal",))

@@ -24,6 +24,9 @@ from .jmf import NormalizedJMF
 #: the window matrix with the sampled functions; above, by FFT convolution.
 DIRECT_MAX_TAPS = 160
 
+#: Largest sliding-window step in samples (window starts stay within int64).
+MAX_STEP = 2**40
+
 #: Elements of a gathered window block processed at once (bounds memory, not a loop over
 #: windows: each block holds many thousands of windows).
 _BLOCK_ELEMENTS = 2_000_000
@@ -136,8 +139,8 @@ class Bank:
     def n_windows(self, n_samples: int, fs: float, *, step: int = 1) -> int:
         """Number of complete sliding windows over ``n_samples`` samples."""
         n_samples = check.integer("n_samples", n_samples, low=0)
-        step = check.integer("step", step, low=1)
-        fs = check.real("fs", fs, low=0.0, low_open=True)
+        step = check.integer("step", step, low=1, high=MAX_STEP)
+        fs = check.sampling_rate(fs)
         n_int = window_intervals(self._common_window(), fs)
         return 0 if n_samples < n_int + 1 else (n_samples - 1 - n_int) // step + 1
 
@@ -192,7 +195,7 @@ class Bank:
         Intervals: grouped by length; one vectorized gather and product per distinct length.
         No Python loop over windows, intervals or samples.
         """
-        fs = check.real("fs", fs, low=0.0, low_open=True)
+        fs = check.sampling_rate(fs)
         rule = check.choice("rule", rule, RULES)  # type: ignore[assignment]
         derivative = check.integer("derivative", derivative, low=0)
         if derivative > self.order:
@@ -202,7 +205,7 @@ class Bank:
         rest = arr.shape[:axis % arr.ndim] + arr.shape[axis % arr.ndim + 1:]
         x2 = np.moveaxis(arr, axis, 0).reshape(arr.shape[axis], -1)
         if intervals is None:
-            step = check.integer("step", step, low=1)
+            step = check.integer("step", step, low=1, high=MAX_STEP)
             out = self._sliding(x2, fs, derivative, step, rule)
         else:
             if step != 1:

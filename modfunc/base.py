@@ -228,7 +228,7 @@ class ModulatingFunction(abc.ABC):
     def n_intervals(self, fs: float, *, max_taps: int = check.MAX_TAPS) -> int:
         """Window length in sampling intervals at ``fs`` Hz (``T * fs``, checked whole and
         below ``max_taps``)."""
-        fs = check.real("fs", fs, low=0.0, low_open=True)
+        fs = check.sampling_rate(fs)
         return window_intervals(self.T, fs, max_taps=check.tap_limit(max_taps))
 
     def _check_reduction_order(self, k: int) -> int:
@@ -319,8 +319,8 @@ class ModulatingFunction(abc.ABC):
         (101, 2, 0.05)
         """
         k = self._check_reduction_order(k)
-        fs = check.real("fs", fs, low=0.0, low_open=True)
-        check.scale_exponent("a derivative filter's moments scale as fs**k", "fs", fs, k)
+        fs = check.sampling_rate(fs)
+        check.sampling_rate(fs, order=k)
         if not isinstance(normalized, bool):
             raise TypeError(f"normalized must be a bool, got {normalized!r}")
         taps = self.samples(k, fs, rule, max_taps=max_taps)[::-1]
