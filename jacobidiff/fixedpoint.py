@@ -51,8 +51,8 @@ ROUNDINGS: tuple[str, ...] = ("half-away", "floor")
 #: Fractional bits ``f`` of each fixed-point format.
 FRACTION_BITS = {"q15": 15, "q31": 31}
 _ACC_LIMIT = 2**63 - 1
-#: Largest window for the nearest-plane step (a dense QR of ntaps x ntaps).
-_BABAI_MAX_TAPS = 2500
+#: Shifts per block of the nearest-plane step.
+_BLOCK = 96
 
 __all__ = ["DTYPES", "METHODS", "QuantizedFilter", "quantize"]
 
@@ -443,7 +443,7 @@ def _moment_taps(v: NDArray[np.float64], targets: list[int]) -> NDArray[np.int64
         w[k] = head[k] - pred
     head_int = [int(x) for x in head]
     c = np.array(head_int + _tail_solve(head_int, n, targets), dtype=np.int64)
-    if 0 < F and n <= _BABAI_MAX_TAPS:
+    if F > 0:
         c = _closest(c, v, d, F)
     return c
 
@@ -452,35 +452,36 @@ def _closest(c: NDArray[np.int64], v: NDArray[np.float64], d: NDArray[np.float64
              F: int) -> NDArray[np.int64]:
     """Move ``c`` toward ``v`` on the lattice ``c + sum_i a_i shift_i(d)`` (moments kept).
 
-    The basis vectors are whole shifts of ``d``, so their Gram matrix is banded Toeplitz:
-    its banded Cholesky factor ``R`` gives Babai's nearest plane in ``O(ntaps J^2)``.
+    Babai's nearest plane on blocks of :data:`_BLOCK` consecutive shifts (a small dense QR
+    each: the Gram matrix of all shifts is too ill-conditioned to factor for long windows),
+    in two sweeps with staggered block edges, then a greedy pass over single shifts. Every
+    step adds integer multiples of the shifts, so the kept moments never change.
     """
-    from scipy.linalg import cholesky_banded, solve_banded
-
     width = d.size
-    band = width - 1
-    auto = np.array([d[: width - lag] @ d[lag:] for lag in range(width)])
-    gram = np.zeros((band + 1, F))  # upper banded form: gram[band - l, j] = G[j - l, j]
-    for lag in range(band + 1):
-        gram[band - lag, lag:] = auto[lag]
-    R = cholesky_banded(gram, lower=False)
-    rhs = np.correlate(v - c, d, mode="valid")[:F]  # B^T (v - c)
-    lower = np.zeros((band + 1, F))  # R^T in lower banded form
-    for lag in range(band + 1):
-        lower[lag, : F - lag] = R[band - lag, lag:]
-    z = solve_banded((band, 0), lower, rhs)
-    a = np.zeros(F)
-    for i in range(F - 1, -1, -1):  # nearest plane (Babai)
-        hi = min(F, i + band + 1)
-        row = np.array([R[band - (j - i), j] for j in range(i + 1, hi)])
-        a[i] = np.round((z[i] - row @ a[i + 1:hi]) / R[band, i])
-    best = c + np.convolve(a, d).astype(np.int64)
-    if np.sum((best - v) ** 2) > np.sum((c - v) ** 2):
-        best = c.copy()
-    # greedy pass: add +-shift_i(d) while it brings the taps closer to v
-    norm2 = float(d @ d)
+    best = c.copy()
     err = (best - v).astype(float)
-    for _ in range(4):
+    for offset in (0, _BLOCK // 2):
+        starts = [0, *range(offset or _BLOCK, F, _BLOCK)] if F > 0 else []
+        for b0, b1 in zip(starts, [*starts[1:], F], strict=True):
+            count = b1 - b0
+            if count <= 0:
+                continue
+            seg = slice(b0, b1 + width - 1)
+            basis = np.zeros((count + width - 1, count))
+            for j in range(count):
+                basis[j:j + width, j] = d
+            q, r = np.linalg.qr(basis)
+            z = q.T @ (-err[seg])
+            a = np.zeros(count)
+            for i in range(count - 1, -1, -1):  # nearest plane
+                a[i] = np.round((z[i] - r[i, i + 1:] @ a[i + 1:]) / r[i, i])
+            delta = np.convolve(a, d)
+            trial = err[seg] + delta
+            if trial @ trial < err[seg] @ err[seg]:
+                best[seg] += delta.astype(np.int64)
+                err[seg] = trial
+    norm2 = float(d @ d)
+    for _ in range(4):  # greedy: add +-shift_i(d) while it brings the taps closer to v
         moved = False
         for i in range(F):
             g = float(err[i:i + width] @ d)

@@ -113,6 +113,16 @@ def test_moment_taps_on_a_long_causal_window() -> None:
     assert abs(plain.dc_gain_error) > 0.0
 
 
+def test_moment_taps_on_thousands_of_taps() -> None:
+    """Long windows (the Gram matrix of the lattice is far too ill-conditioned to factor
+    whole) keep their moments and stay near the real taps."""
+    f = CausalJacobi(order=1, kappa=2, mu=2, q=1, N=3000, xi=0.25).fir(fs=1000.0,
+                                                                       rule="exact")
+    kept = quantize(f, "q31", method="moment")
+    assert kept.exactness_degree == 2 == _surviving_degree_mpmath(kept, 3)
+    assert kept.tap_error_lsb < 0.6
+
+
 # --- ranges and the arithmetic model ------------------------------------------------------------
 @pytest.mark.parametrize("dtype", ["q15", "q31"])
 @pytest.mark.parametrize("input_range", [1.0, 0.3])
