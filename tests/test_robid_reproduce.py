@@ -133,3 +133,22 @@ def test_noisy_full():
         # while the reported relative standard deviations put MF + power first
         assert min(scores, key=scores.__getitem__) == "IDIM-WLS"
         assert res["ranking"][label]["order_by_relative_std"][:2] == ["MF+power", "IDIM-WLS"]
+
+
+def test_one_registry_for_offline_and_online_studies():
+    """Both study modules register in robid.study; reproduce only collects them."""
+    from robid.online.studies import ONLINE_STUDIES
+    from robid.studies.offline import OFFLINE_STUDIES
+    from robid.study import Study, register, registered
+
+    reg = registered()
+    assert set(reg) == set(STUDIES) == {s.name for s in OFFLINE_STUDIES} | set(ONLINE_STUDIES)
+    assert all(reg[s.name] is s for s in OFFLINE_STUDIES)
+    assert register(reg["pendulum"]) is reg["pendulum"]  # registering again is a no-op
+    clash = Study("pendulum", "another", lambda quick: {}, str)
+    with pytest.raises(ValueError, match="a study named 'pendulum' is already registered"):
+        register(clash)
+    with pytest.raises(ValueError, match="needs a runner or seeded runs that summarize"):
+        Study("empty", "no runner", None, str)
+    with pytest.raises(ValueError, match="runs one fixed experiment; seeds apply to its"):
+        STUDIES["pendulum"].run(quick=True, seeds=[np.random.SeedSequence(0)])
