@@ -125,7 +125,8 @@ class ZeroPhaseButterworth(_ButterBase):
     ``np.gradient``-style central differences; ``response`` is the exact response of the
     definition, ``|H_b(e^{j w Ts})|^2 (j sin(w Ts) / Ts)^n``, which ``apply`` realizes away
     from the ends (the forward–backward pass has start-up transients near both ends that no
-    finite window bounds). ``delay`` is 0.
+    finite window bounds). ``delay`` is 0. A dask array is filtered with its time axis
+    rechunked to one chunk (exact; the other axes stay chunked, see :mod:`jacobidiff.chunked`).
     """
 
     @property
@@ -188,7 +189,7 @@ class CausalButterworth(_ButterBase):
     Butterworth group delay at 0 Hz; the phase is not linear, so the delay holds only at
     low frequency. ``edges="nan"`` marks the first ``2 n`` samples (incomplete differences);
     the filter starts from rest, so its start-up transient remains. ``"shrink"`` is not
-    available.
+    available. A dask array is filtered with its time axis in one chunk (exact).
     """
 
     @property
