@@ -138,8 +138,64 @@ def build_system(data: MeasuredData, robot: RobotModel, model: str = "mf-power",
                            rule="trapezoidal" if rule is None else rule)
 
 
+def automatic_filters(data: MeasuredData, model: str = "mf-power", *,
+                      cutoff: float | None = None) -> FilterSet:
+    """The :class:`FilterSet` the automatic design chooses for ``data`` and ``model``.
+
+    The choice (used by :func:`identify` when ``filters`` is None):
+
+    * the rate ``fs`` from the time stamps ``data.t``;
+    * one cutoff for every filter, so that position, velocity, acceleration and torque
+      keep the same band (the linear relation between them holds for the filtered
+      signals): the ``cutoff`` given, or the band of the joint positions ``data.q``
+      estimated by :func:`jacobidiff.bandwidth.estimate_band` for the highest derivative
+      order the model uses (2 for ``"idim"``, else 1);
+    * for each order, the central Jacobi differentiator :func:`jacobidiff.design` chooses
+      at that cutoff (every parameter free, minimum predicted mean square error with the
+      signal and noise spectra of ``data.q`` estimated by
+      :func:`jacobidiff.spectra.estimate_spectra`, window fitting the record);
+    * the torque is smoothed by the position filter (the default of :class:`FilterSet`).
+
+    Parameters
+    ----------
+    data : object with ``t`` (s), ``q`` and ``tau`` (samples x joints)
+        Measured data.
+    model : {"idim", "energy", "power", "mf-power"}
+        The identification model the filters are for.
+    cutoff : float, optional
+        Band in Hz, ``0 < cutoff < fs/2``; estimated from ``data.q`` when omitted.
+
+    Returns
+    -------
+    FilterSet
+    """
+    import warnings
+
+    from jacobidiff import design
+    from jacobidiff.bandwidth import estimate_band
+    from jacobidiff.spectra import estimate_spectra
+
+    from .datasets.measurement import uniform_period
+
+    check.choice("model", model, MODELS)
+    fs = 1.0 / uniform_period(data.t)
+    q = np.asarray(data.q, dtype=float)
+    top = 2 if model == "idim" else 1
+    band = estimate_band(q, fs, top, axis=0).cutoff if cutoff is None else check.real(
+        "cutoff", cutoff, low=0.0, high=fs / 2, low_open=True, high_open=True)
+    signal, noise = estimate_spectra(q, fs, band, axis=0)
+    filters = []
+    with warnings.catch_warnings():
+        # a relaxed design is still the best available; its record says what was relaxed
+        warnings.simplefilter("ignore", UserWarning)
+        for n in range(top + 1):
+            filters.append(design(n, band, fs, "central", signal=signal, noise=noise,
+                                  samples=q.shape[0]).filter)
+    return FilterSet(*filters)
+
+
 def identify(data: MeasuredData, robot: RobotModel, model: str = "mf-power", *,
-             filters: FilterSet, bank: Bank | None = None, lsq: str = "ols",
+             filters: FilterSet | None = None, bank: Bank | None = None, lsq: str = "ols",
              decimation: int = 10, intervals: float | Sequence[float] | None = None,
              step: float | None = None, trim: float = 0.0,
              rule: str | None = None) -> Identification:
@@ -155,8 +211,10 @@ def identify(data: MeasuredData, robot: RobotModel, model: str = "mf-power", *,
     model : {"idim", "energy", "power", "mf-power"}
         Identification model: inverse dynamics (1.13), energy (1.31), power (1.34),
         modulating functions + power (2.19).
-    filters : FilterSet
+    filters : FilterSet, optional
         Filter for each derivative order (and the torque); any jacobidiff filter.
+        Default: :func:`automatic_filters` (central Jacobi differentiators chosen by the
+        automatic design for the data's rate and band, one cutoff for all orders).
     bank : modfunc.Bank, optional
         Modulating functions (``"mf-power"`` only).
     lsq : {"ols", "wls", "lsmr"}
@@ -200,7 +258,12 @@ def identify(data: MeasuredData, robot: RobotModel, model: str = "mf-power", *,
     >>> res = identify(data, robot, "energy", filters=fset, trim=2.0)
     >>> bool(np.all(np.abs(res.errors_percent(robot.reference_parameters)) < 1.0))
     True
+    >>> auto = identify(data.with_noise(60.0, seed=2), robot, "energy", trim=2.0)
+    >>> bool(np.all(np.abs(auto.errors_percent(robot.reference_parameters)) < 1.0))
+    True
     """
+    if filters is None:
+        filters = automatic_filters(data, model)
     system = build_system(data, robot, model, filters=filters, bank=bank,
                           decimation=decimation, intervals=intervals, step=step, trim=trim,
                           rule=rule)
