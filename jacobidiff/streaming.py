@@ -290,11 +290,10 @@ class FIRStream:
                 return c[skip:] if skip else c
         arr: NDArray[Any]
         if (isinstance(chunk, np.ndarray) and chunk.dtype == np.float64
-                and -chunk.ndim <= axis < chunk.ndim and np.isfinite(chunk).all()):
-            arr = chunk  # already valid: skip the full check (it costs microseconds)
+                and -chunk.ndim <= axis < chunk.ndim and (np.abs(chunk) <= self._limit).all()):
+            arr = chunk  # finite and in range (NaN fails <=): skip the full checks
         else:
             arr = check.signal("chunk", chunk, axis=axis, min_length=0)
-        if arr.size and not float(np.max(np.abs(arr))) <= self._limit:  # cached sum|h|
             check.within_gain("chunk", arr, float(np.sum(np.abs(self._fir.taps))))
         time_last = axis in (-1, arr.ndim - 1)
         if not time_last:
