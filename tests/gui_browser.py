@@ -55,17 +55,21 @@ const doc = Bokeh.documents[0];
 const srcs = watch.map(n => doc.get_model_by_name(n) || jdModel(n));
 const before = srcs.map(s => s.data !== undefined ? s.data : s.visible);
 const now = () => srcs.map(s => s.data !== undefined ? s.data : s.visible);
+const arrived = srcs.map(() => null);
 const t0 = performance.now();
 jdModel(cls)[prop] = value;
+// after a change arrives, two animation frames: the second runs once the first is painted
+const painted = (i) => requestAnimationFrame(() => requestAnimationFrame(() => {
+  arrived[i] = performance.now() - t0;
+  if (arrived.every(a => a !== null)) done(arrived);
+}));
+const seen = srcs.map(() => false);
 function poll() {
   const cur = now();
-  if (cur.every((v, i) => v !== before[i])) {
-    requestAnimationFrame(() => requestAnimationFrame(() => done(performance.now() - t0)));
-  } else if (performance.now() - t0 > 30000) {
-    done(-1);
-  } else {
-    setTimeout(poll, 1);
-  }
+  cur.forEach((v, i) => { if (!seen[i] && v !== before[i]) { seen[i] = true; painted(i); } });
+  if (seen.every(x => x)) return;
+  if (performance.now() - t0 > 30000) done(arrived.map(a => (a === null ? -1 : a)));
+  else setTimeout(poll, 1);
 }
 poll();
 """
@@ -168,11 +172,16 @@ class Browser:
         return self.js("return jdModel(arguments[0])[arguments[1]];", cls, prop)
 
     def set(self, cls: str, prop: str, value: Any, watch: tuple[str, ...]) -> float:
-        """Set a control's model property and return the ms until the ``watch`` sources
-        changed and the page painted twice (``-1`` on a 30 s timeout)."""
+        """Set a control's model property and return the ms until every ``watch`` source
+        (or pane's visibility) changed and was painted (``-1`` on a 30 s timeout)."""
+        times = self.set_timed(cls, prop, value, watch)
+        return -1.0 if min(times) < 0 else max(times)
+
+    def set_timed(self, cls: str, prop: str, value: Any, watch: tuple[str, ...]) -> list[float]:
+        """Like :meth:`set`, with the time (ms) of each ``watch`` item, in order."""
         self.driver.set_script_timeout(60)
-        return float(self.driver.execute_async_script(_SET_AND_TIME, cls, prop, value,
-                                                      list(watch)))
+        return [float(t) for t in self.driver.execute_async_script(
+            _SET_AND_TIME, cls, prop, value, list(watch))]
 
     def type_into(self, cls: str, text: str) -> None:
         """Type ``text`` (replacing the content) into the ``<input>`` of control ``cls``."""

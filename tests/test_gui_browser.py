@@ -24,7 +24,7 @@ from gui_browser import Browser, served_designer, skip_reason
 _REASON = skip_reason()
 pytestmark = pytest.mark.skipif(_REASON is not None, reason=_REASON or "")
 
-FREQUENCY_SOURCES = ("magnitude", "phase", "group-delay", "amplitude", "taps", "summary")
+PLOT_SOURCES = ("magnitude", "phase", "group-delay", "amplitude", "taps")
 
 
 @pytest.fixture(scope="module")
@@ -59,10 +59,10 @@ def _assert_plots_equal_filter(b: Browser, filt: object) -> None:
     mag = b.source("magnitude")
     np.testing.assert_allclose(mag["f"], ref.f, rtol=1e-12)
     h = direct_response(filt.taps, filt.lead, filt.fs, mag["f"])  # type: ignore[attr-defined]
-    lib = filt.frequency_response(mag["f"]).magnitude_db  # type: ignore[attr-defined]
-    np.testing.assert_allclose(mag["y"], np.where(np.isfinite(lib), lib, np.nan), rtol=1e-12)
-    np.testing.assert_allclose(10 ** (mag["y"] / 20), np.abs(h), rtol=1e-9,
-                               atol=1e-12 * np.abs(h).max())
+    lib = filt.frequency_response(mag["f"]).magnitude  # type: ignore[attr-defined]
+    plotted = 10 ** (mag["y"] / 20)
+    for other in (lib, np.abs(h)):  # the library's response, and the explicit sum
+        np.testing.assert_allclose(plotted, other, rtol=1e-9, atol=1e-12 * other.max())
     for name, values in (("phase", ref.phase_deg), ("group-delay", ref.group_delay),
                          ("amplitude", ref.normalized_amplitude)):
         np.testing.assert_allclose(b.source(name)["y"], values, rtol=1e-9, atol=1e-9)
@@ -116,9 +116,9 @@ def test_typing_and_controls_redraw_with_the_library_response(page: tuple[Browse
     b.wait("return Math.abs(Bokeh.documents[0].get_model_by_name('summary').data"
            ".cutoff_hz[0] - arguments[0]) > 1e-9", float(b.source("summary")["cutoff_hz"][0]))
     assert not np.array_equal(before, b.source("magnitude")["y"])
-    b.set("jd-kind", "active", 0, ("magnitude",))  # causal
+    b.set("jd-kind", "active", 0, ("magnitude", "summary"))  # causal
     b.set("jd-window", "active", 2, ("summary",))  # window by N
-    b.set("jd-N", "value", 50, ("magnitude",))
+    b.set("jd-N", "value", 50, ("magnitude", "summary"))
     ref = CausalJacobi(1, 3.0, 2.0, 2, N=50, xi="optimal").fir(100.0, "exact")
     _assert_plots_equal_filter(b, ref)
     _assert_table_row(b, ref)
@@ -132,7 +132,7 @@ def test_typing_and_controls_redraw_with_the_library_response(page: tuple[Browse
     # a saved design stays as an overlay after the next change
     b.click("jd-save")
     b.wait("return Bokeh.documents[0].get_model_by_name('summary').data.name.length == 5")
-    b.set("jd-q", "value", 3, ("magnitude",))
+    b.set("jd-q", "value", 3, ("magnitude", "summary"))
     table = b.source("summary")
     assert len(table["name"]) == 5 and "q=2" in table["name"][4] and "q=3" in table["name"][0]
     b.screenshot(shots / "overlays.png")
@@ -156,17 +156,17 @@ def test_invalid_value_shows_the_library_message_and_the_app_stays_alive(
     assert b.model("jd-error-kappa", "visible") is True
     np.testing.assert_array_equal(b.source("magnitude")["y"], good)  # last good plot kept
     b.screenshot(shots / "error.png")
-    b.set("jd-kappa", "value", 2.5, ("jd-error-kappa", "magnitude"))
+    b.set("jd-kappa", "value", 2.5, ("jd-error-kappa", "magnitude", "summary"))
     assert b.model("jd-error-kappa", "visible") is False
     # a text field: xi of a causal design
-    b.set("jd-kind", "active", 0, ("magnitude",))
+    b.set("jd-kind", "active", 0, ("magnitude", "summary"))
     b.set("jd-xi", "value", "1.5", ("jd-error-xi",))
     try:
         design(1, 8.0, 100.0, kind="causal", kappa=2.5, mu=2.0, q=2, xi=1.5)
     except ValueError as exc:
         message = str(exc)
     assert _text(b, "jd-error-xi") == message
-    b.set("jd-xi", "value", "0", ("jd-error-xi", "magnitude"))
+    b.set("jd-xi", "value", "0", ("jd-error-xi", "magnitude", "summary"))
     assert b.source("summary")["delay_s"][0] == 0.0  # xi = 0: the delay-free estimate
 
 
@@ -178,7 +178,7 @@ def test_state_is_in_the_url(page: tuple[Browser, str]) -> None:
     ref = CausalJacobi(2, 1.5, 2.0, 1, N=60, xi="optimal").fir(100.0, "exact")
     b.wait("return Bokeh.documents[0].get_model_by_name('taps').data.h.length == 61")
     _assert_plots_equal_filter(b, ref)
-    b.set("jd-mu", "value", 3.0, ("magnitude",))
+    b.set("jd-mu", "value", 3.0, ("magnitude", "summary"))
     b.wait("return window.location.search.includes('mu=3')")
     assert "kind=causal" in b.driver.current_url and "N=60" in b.driver.current_url
 
@@ -260,14 +260,25 @@ def test_automatic_design_shows_its_runners_up(page: tuple[Browser, str], shots:
     b.screenshot(shots / "automatic.png")
 
 
+def redraw_times(b: Browser, values: tuple[float, ...] = (2.5, 3.0, 3.5)
+                 ) -> tuple[list[float], list[float]]:
+    """ms from a change of kappa to the redrawn plots, and to the updated table."""
+    plots, tables = [], []
+    for k in values:
+        times = b.set_timed("jd-kappa", "value", k, (*PLOT_SOURCES, "summary"))
+        plots.append(max(times[:-1]))
+        tables.append(times[-1])
+    return plots, tables
+
+
 def test_redraw_time_up_to_1e4_taps_is_measured(page: tuple[Browser, str]) -> None:
     from jacobidiff import CentralJacobi
 
     b, url = page
     b.open(url + "?fs=10000&window=N&N=10000")
     b.wait("return Bokeh.documents[0].get_model_by_name('taps').data.h.length == 10001")
-    times = [b.set("jd-kappa", "value", k, FREQUENCY_SOURCES) for k in (2.5, 3.0, 3.5)]
-    print(f"\nredraw after a control change, 10001 taps: {times} ms (median "
-          f"{np.median(times):.0f} ms)")
-    assert min(times) > 0  # every change was redrawn (the duration is logged, not asserted)
+    plots, tables = redraw_times(b)
+    print(f"\n10001 taps, kappa changed: plots redrawn after {plots} ms (median "
+          f"{np.median(plots):.0f}), table after {tables} ms (median {np.median(tables):.0f})")
+    assert min(plots) > 0 and min(tables) > 0  # every change redrawn (durations are logged)
     _assert_plots_equal_filter(b, CentralJacobi(1, 3.5, 2.0, 2, N=10000).fir(10000.0, "exact"))

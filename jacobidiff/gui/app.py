@@ -46,6 +46,8 @@ LABELS: dict[str, str] = {
     "edges": "edges", "reject": "reject (Hz, automatic)",
 }
 _COLORS = Category10[10]
+#: Longest window drawn as stems (longer ones as a line).
+STEM_TAPS = 400
 #: Indices of the tabs computed only while shown.
 TIME_TAB, EXPORT_TAB = 2, 3
 _TABLE_FIELDS: tuple[tuple[str, str], ...] = (
@@ -123,7 +125,9 @@ class Designer:
         self.errors = {name: pn.pane.Alert("", alert_type="danger", visible=False,
                                            css_classes=[f"jd-error-{name}"], margin=(0, 5))
                        for name in (*LABELS, "general", "signal")}
-        self.status = pn.pane.Markdown("", css_classes=["jd-status"])
+        self.status = pn.pane.Markdown("", css_classes=["jd-status"], margin=(5, 5, 0, 5))
+        self.cutoff_status = pn.pane.Markdown("", css_classes=["jd-cutoff-status"],
+                                              margin=(5, 5, 0, 5))
         self.signal_status = pn.pane.Markdown("", css_classes=["jd-signal-status"])
         self.realized: model.Realized | None = None
         self._stale: set[int] = set()
@@ -169,8 +173,13 @@ class Designer:
         amp.line("f", "ideal", source=self.sources["amplitude"], color="black",
                  line_dash="dotted", legend_label="ideal")
         mag.add_layout(self.cutoff_span)
-        taps.segment("k", 0, "k", "h", source=self.sources["taps"], color=_COLORS[0])
-        taps.scatter("k", "h", source=self.sources["taps"], size=3, color=_COLORS[0])
+        # stems for short windows; a line for long ones (10^4 stems are slow to paint)
+        self.stems = [taps.segment("k", 0, "k", "h", source=self.sources["taps"],
+                                   color=_COLORS[0]),
+                      taps.scatter("k", "h", source=self.sources["taps"], size=3,
+                                   color=_COLORS[0])]
+        self.taps_line = taps.line("k", "h", source=self.sources["taps"], color=_COLORS[0],
+                                   visible=False)
         return [mag, phase, gd, amp, taps]
 
     def _time_plots(self) -> list[Any]:
@@ -224,9 +233,9 @@ class Designer:
         mag, phase, gd, amp, taps = self.plots
         runners = self._table("runners-up", [])
         self.runners_table = runners
-        frequency = pn.Column(self.status, pn.pane.Bokeh(mag), pn.pane.Bokeh(phase),
-                              pn.pane.Bokeh(gd), pn.pane.Bokeh(amp), pn.pane.Bokeh(taps),
-                              sizing_mode="stretch_width")
+        frequency = pn.Column(pn.Row(self.status, self.cutoff_status), pn.pane.Bokeh(mag),
+                              pn.pane.Bokeh(phase), pn.pane.Bokeh(gd), pn.pane.Bokeh(amp),
+                              pn.pane.Bokeh(taps), sizing_mode="stretch_width")
         table = pn.Column(
             pn.pane.Markdown("Figures of merit of the design and its overlays (cutoff: "
                              "-3 dB of the normalized amplitude; noise gains in s^-n; the "
@@ -306,26 +315,43 @@ class Designer:
                 pane.object = message if show else ""
                 pane.visible = show
 
+    def _fail(self, exc: Exception) -> None:
+        field = getattr(exc, "field", None) or model.field_of_error(str(exc))
+        if field in model.WINDOW_MODES:  # the window is set by one control at a time
+            field = self.state.window
+        self._show_error(field, str(exc))
+
     def refresh(self, **_: Any) -> None:
-        """Recompute the design from the state and redraw every view (one batch of events)."""
+        """Recompute the design from the state and redraw every view.
+
+        Two batches of events: first the design's own curves and taps (what the user is
+        looking at), then what needs its cutoff (table, cutoff marker, comparators tuned to
+        it, saved overlays, runners-up) and the shown tab.
+        """
         try:
-            settings = self.state.settings()
-            r = model.realize(settings)
-            overlays = [*model.comparators(r), *model.saved_filters(self.state.saved)]
-            main = model.curves(r.filter)
-            over = [model.curves(f, main.f) for f in overlays]
-            rows = model.summary_rows([r.filter, *overlays])
-            columns, ranking = model.runners_up(r)
+            r = model.realize(self.state.settings())
+            grid = model.plot_grid(r.filter)
+            main = model.curves(r.filter, grid)
         except (ValueError, TypeError) as exc:
-            field = getattr(exc, "field", None) or model.field_of_error(str(exc))
-            if field in model.WINDOW_MODES:  # the window is set by one control at a time
-                field = self.state.window
-            self._show_error(field, str(exc))
+            self._fail(exc)
             return
-        self.realized, self.overlays = r, overlays
+        self.realized = r
         with pn.io.hold():
             self._show_error("", "")
-            self._draw(r, main, over, rows, columns, ranking)
+            self._draw_design(r, main)
+        try:
+            first = model.design_row(r)
+            overlays = [*model.comparators(r, first.cutoff_hz),
+                        *model.saved_filters(self.state.saved)]
+            over = [model.curves(f, grid) for f in overlays]
+            rows = [first, *model.summary_rows(overlays)]
+            columns, ranking = model.runners_up(r)
+        except (ValueError, TypeError) as exc:
+            self._fail(exc)
+            return
+        self.overlays = overlays
+        with pn.io.hold():
+            self._draw_analysis(r, over, rows, columns, ranking)
             self._stale = {TIME_TAB, EXPORT_TAB}
             self._draw_tab(self.tabs.active)
 
@@ -347,8 +373,7 @@ class Designer:
             self.snippet_text.value = model.python_snippet(r)
             self.header_text.value = _text(model.c_header, r)
 
-    def _draw(self, r: model.Realized, main: model.Curves, over: list[model.Curves],
-              rows: list[model.Row], columns: list[str], ranking: list[list[Any]]) -> None:
+    def _draw_design(self, r: model.Realized, main: model.Curves) -> None:
         s = self.sources
         taps = np.asarray(r.filter.taps, dtype=float)
         _update(s["magnitude"], {"f": main.f, "y": _finite(main.magnitude_db),
@@ -359,6 +384,20 @@ class Designer:
                                  "ideal": np.ones(main.f.size)})
         _update(s["taps"], {"k": np.arange(taps.size), "h": taps,
                             "t": (r.filter.lag_samples - np.arange(taps.size)) / r.filter.fs})
+        stems = taps.size <= STEM_TAPS
+        if self.taps_line.visible == stems:
+            self.taps_line.visible = not stems
+            for glyph in self.stems:
+                glyph.visible = stems
+        kappa, mu, q, xi = r.params
+        xi_txt = f"{xi:.4g}" if isinstance(xi, float) else str(xi)
+        self.status.object = (f"**{r.filter.name}** — {r.filter.ntaps} taps, delay "
+                              f"{r.filter.delay:.6g} s, κ={kappa:g} μ={mu:g} q={q} ξ={xi_txt}")
+
+    def _draw_analysis(self, r: model.Realized, over: list[model.Curves],
+                       rows: list[model.Row], columns: list[str],
+                       ranking: list[list[Any]]) -> None:
+        s = self.sources
         colors = [_COLORS[(i + 1) % 10] for i in range(len(over))]
         labels = [c.label for c in over]
         for key, attr in (("magnitude", "magnitude_db"), ("phase", "phase_deg"),
@@ -368,17 +407,12 @@ class Designer:
                                           "label": labels, "color": colors})
         _update(s["summary"], {key: [_cell(getattr(row, key)) for row in rows]
                                for key, _ in _TABLE_FIELDS})
-        fc = rows[0].cutoff_hz
-        self.cutoff_span.location = fc
+        self.cutoff_span.location = rows[0].cutoff_hz
         if [c.field for c in self.runners_table.columns] != columns:
             self.runners_table.columns = [TableColumn(field=c, title=c) for c in columns]
         _update(s["runners-up"], {c: [_cell(row[i]) for row in ranking]
                                   for i, c in enumerate(columns)})
-        kappa, mu, q, xi = r.params
-        xi_txt = f"{xi:.4g}" if isinstance(xi, float) else str(xi)
-        self.status.object = (f"**{r.filter.name}** — {r.filter.ntaps} taps, cutoff "
-                              f"{fc:.6g} Hz, delay {r.filter.delay:.6g} s, κ={kappa:g} "
-                              f"μ={mu:g} q={q} ξ={xi_txt}")
+        self.cutoff_status.object = f"cutoff {rows[0].cutoff_hz:.6g} Hz (-3 dB)"
 
     def _signal(self) -> Signal:
         st = self.state

@@ -246,6 +246,45 @@ def frequency_grid(fs: float, points: int = GRID_POINTS) -> NDArray[np.float64]:
 
 
 @dataclass(frozen=True)
+class Grid:
+    """Frequencies (Hz) of the plots, and the FFT length they fall on (``0``: none).
+
+    For long FIR filters the logarithmic grid is moved to the nearest bins of an
+    ``nfft``-point FFT, ``k fs / nfft``, where one ``rfft`` of the taps gives the response
+    at every point; the bins are at most 0.8 % apart relative to their frequency there, so
+    no two grid points share one.
+    """
+
+    f: NDArray[np.float64]
+    nfft: int
+
+
+#: Filters with at least this many taps are evaluated on FFT bins (:class:`Grid`).
+FFT_TAPS = 1000
+
+
+def plot_grid(filt: Filter) -> Grid:
+    """The plotting grid of ``filt`` (see :class:`Grid`)."""
+    f = frequency_grid(filt.fs)
+    if not isinstance(filt, FIRFilter) or filt.ntaps < FFT_TAPS:
+        return Grid(f, 0)
+    nfft = max(2 ** 18, 2 ** math.ceil(math.log2(16 * filt.ntaps)))
+    bins = np.unique(np.round(f * nfft / filt.fs).astype(np.int64))
+    return Grid(bins * filt.fs / nfft, nfft)
+
+
+def _response(filt: Filter, grid: Grid) -> NDArray[np.complex128]:
+    """``H`` on ``grid``: one ``rfft`` for an FIR on FFT bins, else ``filt.response``."""
+    if grid.nfft and isinstance(filt, FIRFilter) and not np.iscomplexobj(filt.taps) and \
+            filt.ntaps <= grid.nfft:
+        bins = np.round(grid.f * grid.nfft / filt.fs).astype(np.int64)
+        if np.allclose(bins * filt.fs / grid.nfft, grid.f, rtol=1e-12, atol=0.0):
+            spectrum = np.fft.rfft(filt.taps, grid.nfft)[bins]
+            return np.asarray(spectrum * np.exp(2j * np.pi * grid.f * filt.lead / filt.fs))
+    return filt.response(grid.f)
+
+
+@dataclass(frozen=True)
 class Curves:
     """The plotted frequency-domain quantities of one filter on a grid ``f`` (Hz).
 
@@ -274,8 +313,10 @@ class Curves:
     label: str
 
 
-def curves(filt: Filter, f: NDArray[np.float64] | None = None) -> Curves:
-    """Magnitude, phase, group delay and normalized amplitude of ``filt`` on ``f`` (Hz).
+def curves(filt: Filter, grid: Grid | None = None) -> Curves:
+    """Magnitude, phase, group delay and normalized amplitude of ``filt`` on ``grid``.
+
+    ``grid`` defaults to :func:`plot_grid` of ``filt``; overlays use the design's grid.
 
     The phase and group delay are computed from ``H(w) e^{j w d}`` (``d`` = the filter's
     delay) and the linear part ``-w d`` added back: on a logarithmic grid the raw phase of
@@ -293,14 +334,15 @@ def curves(filt: Filter, f: NDArray[np.float64] | None = None) -> Curves:
     """
     from ..frequency import FrequencyResponse
 
-    grid = frequency_grid(filt.fs) if f is None else np.asarray(f, dtype=float)
-    resp = filt.frequency_response(grid)
-    w = 2 * np.pi * grid
-    residual = FrequencyResponse(f_hz=grid, complex=resp.complex * np.exp(1j * w * filt.delay),
+    g = plot_grid(filt) if grid is None else grid
+    resp = FrequencyResponse(f_hz=g.f, complex=_response(filt, g), fs=filt.fs, order=filt.order,
+                             delay=filt.delay, label=filt.name)
+    w = 2 * np.pi * g.f
+    residual = FrequencyResponse(f_hz=g.f, complex=resp.complex * np.exp(1j * w * filt.delay),
                                  fs=filt.fs, order=filt.order, delay=0.0)
     with np.errstate(divide="ignore"):
         ideal_db = np.asarray(20.0 * filt.order * np.log10(w))
-    return Curves(f=grid, magnitude_db=resp.magnitude_db, ideal_db=ideal_db,
+    return Curves(f=g.f, magnitude_db=resp.magnitude_db, ideal_db=ideal_db,
                   phase_deg=np.degrees(residual.phase - w * filt.delay),
                   group_delay=residual.group_delay + filt.delay,
                   normalized_amplitude=resp.normalized_amplitude, label=filt.name)
@@ -334,13 +376,15 @@ def _comparator(name: str, kind: str, order: int, fs: float, target: float,
                         increasing=False).filter
 
 
-def comparators(r: Realized) -> list[Filter]:
+def comparators(r: Realized, target: float | None = None) -> list[Filter]:
     """The peers in ``r.settings.comparators``, each tuned to the design's achieved cutoff.
 
     Butterworth (6th order per pass) + difference, zero-phase and central for a central
     design, forward and backward otherwise; Savitzky–Golay of degree ``n + 2`` (centred,
     or the end-point fit for causal designs) with the window tuned; ``firwin`` low-pass of
     as many taps as the design + difference, with its cutoff tuned.
+
+    ``target`` is the design's cutoff in Hz when already known.
 
     Raises
     ------
@@ -349,8 +393,11 @@ def comparators(r: Realized) -> list[Filter]:
     """
     from ..cutoff import cutoff
 
-    target = cutoff(r.filter)
-    out = []
+    out: list[Filter] = []
+    if not r.settings.comparators:
+        return out
+    if target is None:
+        target = cutoff(r.filter)
     for name in r.settings.comparators:
         if name not in COMPARATORS:
             raise SettingsError("", f"comparator must be one of {', '.join(COMPARATORS)}, "
@@ -398,12 +445,12 @@ class Row:
     truncation_moment: float | None
 
 
-def summary_row(filt: Filter) -> Row:
-    """Figures of merit of ``filt`` (SPEC §5–6)."""
+def summary_row(filt: Filter, cutoff_hz: float | None = None) -> Row:
+    """Figures of merit of ``filt`` (SPEC §5–6); ``cutoff_hz`` when already known."""
     from ..bounds import error_bounds
     from ..cutoff import cutoff
 
-    fc = cutoff(filt)
+    fc = cutoff(filt) if cutoff_hz is None else cutoff_hz
     if isinstance(filt, FIRFilter):
         b = error_bounds(filt)
         trunc = b.truncation_moment() if b.exactness_degree >= filt.order else None
@@ -413,6 +460,11 @@ def summary_row(filt: Filter) -> Row:
 
     return Row(filt.name, fc, filt.delay, None, None, noise_l1_impulse(filt),
                noise_l2_parseval(filt), None)
+
+
+def design_row(r: Realized) -> Row:
+    """:func:`summary_row` of the design (its cutoff taken from the tuner when tuned)."""
+    return summary_row(r.filter, None if r.design is None else r.design.cutoff)
 
 
 def summary_rows(filters: Sequence[Filter]) -> list[Row]:
