@@ -174,7 +174,7 @@ class Designer:
                  line_dash="dotted", legend_label="ideal")
         mag.add_layout(self.cutoff_span)
         # stems for short windows; a line for long ones (10^4 stems are slow to paint)
-        self.stems = [taps.segment("k", 0, "k", "h", source=self.sources["taps"],
+        self.stems: list[Any] = [taps.segment("k", 0, "k", "h", source=self.sources["taps"],
                                    color=_COLORS[0]),
                       taps.scatter("k", "h", source=self.sources["taps"], size=3,
                                    color=_COLORS[0])]
