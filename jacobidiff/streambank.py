@@ -175,6 +175,9 @@ class StreamBank:
         self._need = np.array([g.size for g in taps])  # samples each output needs
         self._width = math.prod(self._shape)
         self._out_shape = (len(fl), *self._shape)
+        # no output can overflow for |x| <= limit (the largest row sum of |taps|)
+        self._gain = float(np.max(np.sum(np.abs(stacked), axis=1)))
+        self._limit = check.gain_limit(self._gain)
         # one sample is a short vector: checked element by element (faster than a ufunc)
         self._vector = len(self._shape) == 1 and self._width <= 64
         self.reset()
@@ -269,7 +272,8 @@ class StreamBank:
         """
         x = sample
         if not (self._vector and type(x) is np.ndarray and x.dtype is _F64
-                and x.shape == self._shape and all(map(math.isfinite, x.tolist()))):
+                and x.shape == self._shape and all(-self._limit <= v <= self._limit
+                                                   for v in x.tolist())):
             x = self._sample(sample)  # converts, or raises naming the problem
         ring = self._ring
         ring.append(x)
@@ -292,6 +296,7 @@ class StreamBank:
                              f"got {x.shape}")
         if not np.isfinite(x).all():
             raise ValueError(f"sample must be finite, got {x.tolist()!r}")
+        check.within_gain("sample", x, self._gain)
         return x.reshape(self._width)
 
 

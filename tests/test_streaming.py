@@ -374,5 +374,8 @@ def test_bank_bad_input() -> None:
                           ([1j, 0, 0], TypeError, "real numbers")):
         with pytest.raises(err, match=msg):
             bank.push(bad)
-    out = bank.push(np.array([1e200, 0.0, 0.0]))     # huge but finite is fine
+    out = bank.push(np.array([1e200, 0.0, 0.0]))     # huge but in range is fine
     assert out.values[0, 0] == 1e200 + 1.0 and bank.samples_seen == 2
+    with pytest.raises(ValueError, match="float64 maximum"):  # 1e308 * (1 + 1) overflows
+        bank.push([1e308, 0.0, 0.0])
+    assert bank.samples_seen == 2
