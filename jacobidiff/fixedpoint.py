@@ -474,7 +474,7 @@ def _closest(c: NDArray[np.int64], v: NDArray[np.float64], d: NDArray[np.float64
             z = q.T @ (-err[seg])
             a = np.zeros(count)
             for i in range(count - 1, -1, -1):  # nearest plane
-                a[i] = np.round((z[i] - r[i, i + 1:] @ a[i + 1:]) / r[i, i])
+                a[i] = math.floor((z[i] - r[i, i + 1:] @ a[i + 1:]) / r[i, i] + 0.5)
             delta = np.convolve(a, d)
             trial = err[seg] + delta
             if trial @ trial < err[seg] @ err[seg]:
@@ -581,10 +581,13 @@ def quantize(filt: FIRFilter, dtype: DType, *, method: Method = "round",
     shift = math.floor(math.log2(top_code / (mult * peak)))
     lag = filt.lag_samples
     lag_q = _rational_lag(lag)
-    for _ in range(200):
+    # the largest shift whose rounded taps meet every constraint: a cheap first guess for
+    # the moment method, whose correction rarely needs one more halving
+    rounded_only = True
+    for _ in range(400):
         scale = Fraction(mult) * Fraction(2) ** shift
         v = g * float(scale)
-        if method == "moment":
+        if method == "moment" and not rounded_only:
             targets = _binomial_targets(filt.order, lag_q, min(source_degree, filt.ntaps - 1),
                                         scale)
             c = _moment_taps(v, targets)
@@ -602,9 +605,12 @@ def quantize(filt: FIRFilter, dtype: DType, *, method: Method = "round",
         # the C code adds half an output LSB to |acc| before shifting: that must fit too
         fits_acc = acc + ((1 << r) >> 1) <= _ACC_LIMIT
         if int(np.max(np.abs(c))) <= top_code and fits_acc and fits_out:
-            break
+            if method == "round" or not rounded_only:
+                break
+            rounded_only = False  # same shift, now with the moment correction
+            continue
         shift -= 1
-    else:  # pragma: no cover - 200 halvings always reach a representable scale
+    else:  # pragma: no cover - 400 halvings always reach a representable scale
         raise ValueError("no tap scale satisfies the range constraints")
     if int(np.max(np.abs(c))) == 0:
         raise ValueError(f"output_shift={r_fixed} leaves no tap scale with a non-zero tap for "
