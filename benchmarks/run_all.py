@@ -25,6 +25,7 @@ SCRIPTS: dict[str, tuple[bool, str]] = {
     "bench_emps.py": (False, "EMPS pipelines (median s)"),
     "bench_online.py": (True, ""),
     "bench_streaming.py": (True, ""),
+    "bench_export.py": (True, ""),
 }
 
 
