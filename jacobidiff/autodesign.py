@@ -293,11 +293,14 @@ def families(req: Request) -> list[Family]:
     xi: float | str = "optimal" if req.xi is None or req.kind == "central" else req.xi
     if req.kind == "causal" and req.xi is None and req.minimize == "delay":
         xi = 0.0  # a free xi minimizing the delay: the delay-free estimators
+    xis: tuple[float | str, ...] = (xi,)
+    if req.kind == "causal" and req.xi is None and req.max_delay is not None and xi != 0.0:
+        xis = (xi, 0.0)  # the delay-free estimators always meet max_delay
     out: list[Family] = []
     seen: set[tuple[float, float, int, float]] = set()
     for k, m in pairs:
-        for q in sorted(q_values):
-            fam: Family = (float(k), float(m), int(q), xi)
+        for q, x in ((q, x) for q in sorted(q_values) for x in xis):
+            fam: Family = (float(k), float(m), int(q), x)
             try:
                 key = (fam[0], fam[1], _degree(req.kind, req.order, *fam),
                        _xi_value(req.kind, req.order, *fam))
@@ -401,8 +404,8 @@ def _proxy_attenuation(req: Request, st: _Stack, T: NDArray[np.float64]) -> NDAr
     edge = req.stopband if req.stopband is not None else 2.0 * req.target
     nu = st.nu[None, :]
     band = (nu >= edge * T[:, None]) & (nu <= req.fs * T[:, None] / 2.0)
-    with np.errstate(divide="ignore"):
-        amp2 = st.gain2 / np.maximum(2 * np.pi * nu, 1e-300) ** (2 * req.order)
+    ideal2 = np.where(nu > 0, (2 * np.pi * nu) ** (2 * req.order), np.inf)
+    amp2 = st.gain2 / ideal2
     peak = np.max(np.where(band, amp2, 0.0), axis=1)
     with np.errstate(divide="ignore"):
         return np.asarray(np.where(peak > 0, -10.0 * np.log10(np.maximum(peak, 1e-300)),
@@ -597,9 +600,11 @@ def attenuation_db(taps: NDArray[np.float64], fs: float, order: int, edge: float
     """
     from scipy import optimize
 
-    if edge >= fs / 2:
-        return math.inf
     h = np.asarray(taps)
+    if edge >= fs / 2:  # the stopband is the Nyquist frequency alone
+        k0 = np.arange(h.size)
+        top = abs(np.sum(h * np.cos(np.pi * k0))) / (np.pi * fs) ** order
+        return float(-20.0 * math.log10(top)) if top > 0 else math.inf
     m = int(2 ** math.ceil(math.log2(max(4096, 16 * h.size))))
     f = np.arange(m // 2 + 1) * fs / m
     amp = np.abs(np.fft.rfft(h, n=m))
