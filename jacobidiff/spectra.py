@@ -308,7 +308,8 @@ def estimate_spectra(x: ArrayLike, fs: float, cutoff: float, *,
     above = f > fc
     # noise inside the band: a running median (it steps over narrow signal lines and follows
     # a coloured noise), never above the floor measured beyond the band
-    width = int(min(_RUNNING_MEDIAN, max(1, np.count_nonzero(~above)) // 2 * 2 + 1))
+    in_band = max(1, int(np.count_nonzero(~above)))
+    width = min(_RUNNING_MEDIAN, in_band // 2 * 2 + 1)
     local = ndimage.median_filter(psd, size=width, mode="nearest") / median_ratio
     noise_density = np.where(above, psd, np.minimum(local, floor))
     signal_col = np.where(above, 0.0, np.maximum(psd - noise_density, 0.0))
