@@ -202,14 +202,14 @@ def _degree_line(filt: FIRFilter, q: QuantizedFilter | None) -> str:
             f"{q.source_degree}; quantization method {q.method!r})")
 
 
-def _fixed_lines(q: QuantizedFilter) -> list[str]:
+def _fixed_lines(q: QuantizedFilter, rounding: str = "round_half_away") -> list[str]:
     f = q.fraction_bits
     return [
         f"scaling  : c[k] = round(h[k] Ts^n * {q.scale_multiplier} * 2^{q.shift}) (nearest, "
         "half away from zero)",
         f"input    : x_int = x / X * 2^{f} for a full scale X; valid for |x_int| <= "
         f"{q.input_max} (input_range {q.input_range:g})",
-        f"output   : y_int = saturate(round_half_away(sum_k c[k] x_int[i-k] / 2^"
+        f"output   : y_int = saturate({rounding}(sum_k c[k] x_int[i-k] / 2^"
         f"{q.output_shift})); derivative = y_int * OUTPUT_LSB * X",
         f"headroom : accumulator {q.accumulator_headroom_bits:.2f} bits (int64), output "
         f"{q.output_headroom_bits:.2f} bits",
@@ -302,7 +302,7 @@ def _cmsis_files(filt: FIRFilter, dtype: str, name: str, q: QuantizedFilter | No
         scale_name, scale_value = "OUTPUT_LSB", f"{q.output_lsb:.17e}"
         scale_doc = ("derivative (units of x per s^n, per unit of input full scale) of one "
                      "arm_fir output LSB.")
-        lines += _fixed_lines(q)
+        lines += _fixed_lines(q, rounding="floor")
         lines.append(f"cmsis    : arm_fir_{suffix} shifts the 64-bit accumulator right by "
                      f"{q.fraction_bits} (truncation, not rounding) and saturates")
     pad = 0
