@@ -206,8 +206,8 @@ class QuantizedFilter:
     def output_headroom_bits(self) -> float:
         """``log2`` of the output full scale over the largest possible ``|y_int|``.
 
-        Negative means large inputs can saturate the output (only with an imposed
-        ``output_shift``... which :func:`quantize` prevents by lowering the tap scale).
+        Never negative: :func:`quantize` picks ``output_shift`` (or, when it is imposed,
+        lowers the tap scale) so that no input within :attr:`input_range` saturates.
         """
         if self.dtype == "float32":
             return math.inf

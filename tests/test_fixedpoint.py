@@ -72,6 +72,18 @@ def test_surviving_degree_matches_high_precision(filt: FIRFilter, dtype: str, me
 
 
 @given(filt=designs)
+def test_float32_defects_match_high_precision(filt: FIRFilter) -> None:
+    q = quantize(filt, "float32")
+    assert q.exactness_degree == _surviving_degree_mpmath(q, q.moment_defects.size - 1)
+    with mp.workdps(150):  # the relative defect of m = 0 itself, at 150 digits
+        s = mp.fsum(mp.mpf(float(c)) for c in q.coefficients)
+        size = mp.fsum(abs(mp.mpf(float(c))) for c in q.coefficients)
+        want = 1 if filt.order == 0 else 0
+        expected = float(abs(s - want) / (size + want))
+    assert q.moment_defects[0] == pytest.approx(expected, rel=1e-12, abs=1e-300)
+
+
+@given(filt=designs)
 def test_moment_method_never_loses_to_rounding(filt: FIRFilter) -> None:
     for dtype in ("q15", "q31"):
         plain = quantize(filt, dtype)  # type: ignore[arg-type]
