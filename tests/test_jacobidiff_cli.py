@@ -106,7 +106,7 @@ def test_design_json_subprocess_matches_library() -> None:
 def test_design_table_and_plot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     out = tmp_path / "sub" / "bode.png"
     proc = _in(capsys, "design", "--order", "1", "--cutoff", "8", "--fs", "100", "--kind",
-               "central", "--q", "2", "--plot", str(out))
+               "central", "--kappa", "2", "--q", "2", "--plot", str(out))
     assert proc.returncode == 0, proc.stderr
     _png(out)
     d = design(order=1, cutoff=8.0, fs=100.0, kind="central", kappa=2.0, mu=2.0, q=2)
@@ -116,7 +116,7 @@ def test_design_table_and_plot(capsys: pytest.CaptureFixture[str], tmp_path: Pat
     assert f"{d.noise_l1:.6g}" in text and f"{d.noise_l2:.6g}" in text
     assert "zero-phase Butterworth" in text and str(out) in text
     proc = _in(capsys, "design", "--order", "1", "--cutoff", "8", "--fs", "100", "--kind",
-               "central", "--q", "2", "--plot", str(out), "--json")
+               "central", "--kappa", "2", "--q", "2", "--plot", str(out), "--json")
     rep = json.loads(proc.stdout)
     # the Butterworth comparison is tuned to the achieved cutoff of the design
     assert rep["comparison"]["cutoff_hz"] == pytest.approx(d.cutoff, rel=1e-6)
@@ -307,7 +307,7 @@ def test_apply_causal_time_stamps_and_edges(capsys: pytest.CaptureFixture[str],
     assert proc.stdout == "" and "-> " + str(out) in proc.stderr
     data = np.genfromtxt(out, delimiter=",", names=True)
     assert data.dtype.names == ("t", "d1_x")
-    d = design(1, 8.0, 100.0)
+    d = design(1, 8.0, 100.0, samples=300)  # the window is chosen for the record
     t_in = 1.5 + np.arange(300) / 100.0
     np.testing.assert_allclose(data["t"], t_in - d.delay, atol=1e-12)
     assert np.all(np.isnan(data["d1_x"][:d.N]))
@@ -334,7 +334,7 @@ def test_apply_npy_in_and_out_matches_filter(capsys: pytest.CaptureFixture[str],
                "--kind", "central", "--out", str(out))
     assert proc.returncode == 0, proc.stderr
     got = np.load(out)
-    f = design(2, 20.0, 1000.0, kind="central").filter
+    f = design(2, 20.0, 1000.0, kind="central", samples=400).filter_with_edges
     np.testing.assert_allclose(got[:, 0], np.arange(400) / 1000.0)
     np.testing.assert_array_equal(np.isnan(got[:, 1:]), np.isnan(f.apply(x, axis=0)))
     np.testing.assert_allclose(got[:, 1:], f.apply(x, axis=0), equal_nan=True)
@@ -367,6 +367,95 @@ def test_apply_order_zero_identity_round_trip(values: list[float]) -> None:
 
 
 # --------------------------------------------------------------------------------------
+# automatic design: design without kappa/mu/q, apply without --cutoff, pareto
+# --------------------------------------------------------------------------------------
+def test_design_automatic_prints_why_and_runners_up(capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["design", "--order", "1", "--cutoff", "20", "--fs", "1000", "--kind", "central",
+            "--samples", "2000"]
+    proc = _in(capsys, *args)
+    assert proc.returncode == 0, proc.stderr
+    d = design(1, 20.0, 1000.0, "central", samples=2000)
+    text = proc.stdout
+    assert d.filter.name in text and f"N = {d.N} intervals" in text
+    assert f"chosen by   : mse = {d.objective_value:.6g}" in text
+    assert "runners-up (5 shown, best first):" in text
+    first = d.runners_up[0]
+    assert f"{first.N:>6d}" in text.split("runners-up", 1)[1].splitlines()[2]
+    rep = json.loads(_in(capsys, *args, "--json").stdout)
+    assert (rep["kappa"], rep["mu"], rep["q"], rep["N"]) == (
+        d.design.kappa, d.design.mu, d.design.q, d.N)
+    choice = rep["choice"]
+    assert choice["objective"] == "mse"
+    assert choice["predicted_mse"] == pytest.approx(d.predicted_mse)
+    assert len(choice["runners_up"]) == len(d.runners_up)
+    assert choice["runners_up"][0]["N"] == first.N
+    assert choice["edge_design"] == (None if d.edge_filter is None else d.edge_filter.name)
+
+
+def test_design_constraints_and_relaxation(capsys: pytest.CaptureFixture[str]) -> None:
+    proc = _in(capsys, "design", "--order", "1", "--cutoff", "25", "--fs", "1000",
+               "--max-delay", "0.01", "--reject", "50", "--json")
+    assert proc.returncode == 0, proc.stderr
+    rep = json.loads(proc.stdout)
+    d = design(1, 25.0, 1000.0, max_delay=0.01, reject=[50.0])
+    assert rep["delay_s"] <= 0.01 + 1e-12 and rep["N"] == d.N
+    assert rep["choice"]["reject_hz"] == [50.0]
+    assert abs(d.filter.response(np.array([50.0]))[0]) < 1e-9
+    # an infeasible request: relaxed with a warning on stderr, or refused with --strict
+    relaxed = _in(capsys, "design", "--order", "1", "--cutoff", "20", "--fs", "1000",
+                  "--kind", "central", "--samples", "10")
+    assert relaxed.returncode == 0 and "jacobidiff: warning:" in relaxed.stderr
+    assert "relaxed:" in relaxed.stdout
+    _fails_cleanly(_in(capsys, "design", "--order", "1", "--cutoff", "20", "--fs", "1000",
+                       "--kind", "central", "--samples", "10", "--strict"), "error")
+
+
+def test_apply_without_cutoff_is_differentiate(capsys: pytest.CaptureFixture[str],
+                                               tmp_path: Path) -> None:
+    from jacobidiff import differentiate
+
+    rng = np.random.default_rng(5)
+    t = np.arange(1000) / 200.0
+    x = np.column_stack([np.sin(2 * np.pi * 2 * t), np.cos(2 * np.pi * 3 * t)])
+    x += 0.01 * rng.standard_normal(x.shape)
+    src, out = tmp_path / "x.npy", tmp_path / "dx.npy"
+    np.save(src, x)
+    proc = _in(capsys, "apply", str(src), "--fs", "200", "--kind", "central", "--edges",
+               "shrink", "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    want = differentiate(x, 200.0, 1, axis=0)
+    assert f"band estimated from the data: cutoff {want.cutoff:.6g} Hz" in proc.stderr
+    got = np.load(out)
+    np.testing.assert_allclose(got[:, 0], want.t)
+    np.testing.assert_allclose(got[:, 1:], want.y, rtol=1e-12, atol=1e-12)
+    _fails_cleanly(_in(capsys, "apply", str(src), "--fs", "200", "--q", "3"),
+                   "--q needs --cutoff")
+
+
+def test_pareto_table_json_and_plot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    from jacobidiff import pareto
+
+    args = ["pareto", "--order", "1", "--cutoff", "20", "--fs", "1000", "--kappas", "1", "2",
+            "--qs", "1", "4", "8"]
+    front = pareto(1, 20.0, 1000.0, kappas=(1.0, 2.0), qs=(1, 4, 8))
+    proc = _in(capsys, *args)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert lines[0].startswith(f"{len(front.table)} non-dominated of {len(front.candidates)}")
+    assert len(lines) == 2 + len(front.table)
+    for line, p in zip(lines[2:], front.table, strict=True):
+        assert line.split()[:4] == [f"{p.kappa:g}", f"{p.mu:g}", str(p.q), str(p.ntaps)]
+    out = tmp_path / "front.png"
+    rep = json.loads(_in(capsys, *args, "--json", "--plot", str(out)).stdout)
+    _png(out)
+    assert rep["plot"] == str(out) and rep["candidates"] == len(front.candidates)
+    assert [r["N"] for r in rep["table"]] == [p.N for p in front.table]
+    assert rep["table"][0]["noise_l2"] == pytest.approx(front.table[0].noise_l2)
+    _fails_cleanly(_in(capsys, "pareto", "--order", "1", "--cutoff", "600", "--fs", "1000"),
+                   "cutoff must be in")
+
+
+# --------------------------------------------------------------------------------------
 # demo and help
 # --------------------------------------------------------------------------------------
 def test_demo_in_process(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -377,7 +466,7 @@ def test_demo_in_process(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> 
     assert f"wrote  : {out}" in proc.stdout
 
 
-@pytest.mark.parametrize("command", ["design", "compare", "apply", "demo"])
+@pytest.mark.parametrize("command", ["design", "compare", "apply", "pareto", "demo"])
 def test_help_has_examples(capsys: pytest.CaptureFixture[str], command: str) -> None:
     proc = _in(capsys, command, "--help")
     assert proc.returncode == 0
@@ -477,8 +566,13 @@ def test_malformed_npy(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> No
     _fails_cleanly(_in(capsys, "apply", str(bad), "--fs", "100", "--cutoff", "8"),
                    "got shape (3, 4, 5)")
     np.save(bad, np.zeros(5))
-    _fails_cleanly(_in(capsys, "apply", str(bad), "--fs", "100", "--cutoff", "8",
-                       "--edges", "shrink"), "needs at least")
+    # without --cutoff the band comes from the data, which needs 8 samples; with it the
+    # design fits the 5 samples (relaxing the cutoff, with a warning)
+    _fails_cleanly(_in(capsys, "apply", str(bad), "--fs", "100", "--edges", "shrink"),
+                   "needs at least 8 samples")
+    short = _in(capsys, "apply", str(bad), "--fs", "100", "--cutoff", "8", "--edges", "shrink")
+    assert short.returncode == 0 and "relaxed: cutoff" in short.stderr
+    assert len(short.stdout.strip().splitlines()) == 6
     _fails_cleanly(_in(capsys, "apply", str(tmp_path / "missing.npy"), "--fs", "100",
                        "--cutoff", "8"), "no such file")
 

@@ -13,13 +13,13 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from . import apply, compare, demo, design, export
+from . import apply, compare, demo, design, export, gui, pareto
 from ._common import CLIError, Parser, one_line
 
 __all__ = ["COMMANDS", "CLIError", "build_parser", "main"]
 
 #: The command modules, in the order ``--help`` lists them.
-COMMANDS = (design, compare, apply, export, demo)
+COMMANDS = (design, compare, apply, pareto, export, demo, gui)
 
 _MAIN_EPILOG = """examples (each command has its own --help):
   jacobidiff design --order 1 --cutoff 8 --fs 100 --kind central --json
@@ -28,7 +28,9 @@ polyorder=3"
   jacobidiff apply signal.csv --order 1 --cutoff 8 --out dx.csv
   jacobidiff export --filter "causal:q=1,cutoff=25" --fs 1000 --format c --dtype q15 \
 --out gen/
+  jacobidiff pareto --order 1 --cutoff 20 --fs 1000 --plot pareto.png
   jacobidiff demo
+  jacobidiff gui --port 5006
 """
 
 

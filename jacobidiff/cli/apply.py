@@ -10,12 +10,14 @@ from typing import Any
 
 import numpy as np
 
+from .. import _validation as check
 from ..io import STDIN, column_index, read_npy, read_table, uniform_rate, write_table
 from ..specs import parse_filter_spec, to_float
-from ._common import JACOBI_DEFAULTS, CLIError, add_jacobi_options, design_from_args
+from ._common import JACOBI_DEFAULTS, CLIError, add_jacobi_options, design_from_args, one_line
 from ._common import wrap as _wrap
 
 _APPLY_EPILOG = """examples:
+  jacobidiff apply signal.csv --order 1 --kind central --edges shrink
   jacobidiff apply signal.csv --order 1 --cutoff 8 --kind central --edges trim
   jacobidiff apply signal.csv --column x --filter "central:kappa=2,q=2,T=0.2" --out dx.csv
   jacobidiff apply samples.npy --fs 1000 --order 2 --cutoff 20 --out d2x.npy
@@ -25,8 +27,37 @@ input: CSV (optional header) or NPY (1-D, or 2-D samples x columns), or - for CS
 standard input; the time column
 (--time, default the first) gives fs unless --fs is given. Output columns: t (the instant
 each estimate refers to, t_i - delay) then one derivative estimate per signal column.
+Without --cutoff and --filter the band is estimated from the data and the design chosen
+for it (jacobidiff.differentiate); with --edges shrink the boundary samples come from the
+shorter nested design it chose.
 """
 
+
+
+def _from_data(args: argparse.Namespace, x: np.ndarray, fs: float) -> Any:
+    """The filter of :func:`jacobidiff.differentiate` for the columns ``x`` (band from data)."""
+    import warnings
+
+    from ..differentiate import differentiate
+
+    for name in ("kappa", "mu", "q", "xi", "minimize", "min_attenuation", "stopband",
+                 "samples", "kappas", "qs"):
+        if getattr(args, name) != JACOBI_DEFAULTS[name]:
+            raise CLIError(f"--{name.replace('_', '-')} needs --cutoff (without it the band "
+                           "and the design come from the data)")
+    if args.strict:
+        raise CLIError("--strict needs --cutoff")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = differentiate(x, fs, args.order, kind=args.kind, axis=0, noise=args.noise,
+                               max_delay=args.max_delay, reject=args.reject)
+    for w in caught:
+        print(f"jacobidiff: warning: {one_line(w.message)}", file=sys.stderr)
+    band = result.band
+    assert band is not None  # no cutoff given: the band is estimated
+    print(f"band estimated from the data: cutoff {result.cutoff:.6g} Hz (signal edge "
+          f"{band.edge:.6g} Hz, noise sigma {band.noise_sigma:.6g})", file=sys.stderr)
+    return result.filter
 
 
 def run(args: argparse.Namespace) -> int:
@@ -64,14 +95,20 @@ def run(args: argparse.Namespace) -> int:
     if args.filter is not None:
         for name in JACOBI_DEFAULTS:
             if getattr(args, name) != JACOBI_DEFAULTS[name]:
-                raise CLIError(f"--filter and --{name} cannot be combined (put it in the "
-                               "filter spec)")
-        filt = parse_filter_spec(args.filter).build(fs, args.order)
-    else:
-        filt = design_from_args(args, fs).filter
+                raise CLIError(f"--filter and --{name.replace('_', '-')} cannot be combined "
+                               "(put it in the filter spec)")
     if args.out is not None and Path(args.out).suffix.lower() not in (".csv", ".npy"):
         raise CLIError(f"--out {args.out} must end in .csv or .npy")
-    x = values[:, cols]
+    x = check.signal("x", values[:, cols], axis=0)  # bad data fails before any design
+    if args.filter is not None:
+        filt = parse_filter_spec(args.filter).build(fs, args.order)
+    elif args.cutoff is None:
+        filt = _from_data(args, x, fs)
+    else:
+        d, warned = design_from_args(args, fs, samples=x.shape[0])
+        for message in warned:
+            print(f"jacobidiff: warning: {message}", file=sys.stderr)
+        filt = d.filter_with_edges
     result = filt.apply(x, axis=0, edges=args.edges)
     if args.edges == "trim":
         t, y = np.asarray(result.t) + t0, np.asarray(result.y)
@@ -104,7 +141,7 @@ def register(sub: Any) -> None:
     p.add_argument("--edges", default="nan", choices=["nan", "shrink", "trim"],
                        help="incomplete windows: NaN, one-sided kernels, or dropped")
     p.add_argument("--filter", metavar="SPEC", default=None,
-                       help='filter spec "kind:key=value,..." instead of --cutoff tuning')
+                       help='filter spec "kind:key=value,..." instead of the design')
     p.add_argument("--out", metavar="FILE", default=None,
                        help="output .csv or .npy (default: CSV on stdout)")
     add_jacobi_options(p, cutoff_required=False)
