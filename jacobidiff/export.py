@@ -251,31 +251,27 @@ def _c_files(filt: FIRFilter, dtype: str, name: str, q: QuantizedFilter | None
         lines.append(f"scale    : step returns DERIVATIVE_SCALE * sum_k g[k] x[i-k], "
                      f"DERIVATIVE_SCALE = fs^n = {fscale:.17g}")
         src_name = "fir_float.c.in"
-        out_t = ctype
         extra: dict[str, str] = {}
     else:
         assert q is not None
-        f = q.fraction_bits
         taps = [str(int(v)) for v in q.coefficients]
         scale_name, scale_value = "OUTPUT_LSB", f"{q.output_lsb:.17e}"
         scale_doc = ("derivative (units of x per s^n, per unit of input full scale) of one "
                      "output LSB: derivative = step(...) * OUTPUT_LSB * full scale.")
         lines += _fixed_lines(q)
         src_name = "fir_fixed.c.in"
-        out_t = ctype
         lim = "INT16" if dtype == "q15" else "INT32"
         r = q.output_shift
         extra = {"tap_scale": f"{q.scale_multiplier} * 2^{q.shift}", "shift": str(r),
                  "half": f"INT64_C({(1 << r) >> 1})", "out_max": f"{lim}_MAX",
                  "out_min": f"{lim}_MIN", "acc_bound": str(q.accumulator_bound),
                  "input_max": str(q.input_max)}
-        del f
     comment = _comment(filt, "c", dtype, lines)
     causal_delay = filt.delay + filt.lead / filt.fs
     fields = {"comment": comment, "guard": f"{macro}_H", "macro": macro, "name": name,
               "ntaps": str(filt.ntaps), "delay": f"{causal_delay:.17e}",
               "scale_doc": scale_doc, "scale_name": scale_name, "scale_value": scale_value,
-              "sample_t": ctype, "out_t": out_t, "header": header, "order": str(filt.order),
+              "sample_t": ctype, "out_t": ctype, "header": header, "order": str(filt.order),
               "taps": _array_body(taps), **extra}
     return {header: _template("fir.h.in").substitute(fields),
             f"{name}.c": _template(src_name).substitute(fields)}
