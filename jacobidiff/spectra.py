@@ -16,7 +16,7 @@ Mean-square error of a realized filter
 For a filter with response ``H(f)`` (as applied, see
 :meth:`jacobidiff.Filter.response`) that estimates ``x^(n)(t - d)`` (``d`` its delay, ``0``
 for central filters), applied to ``x + w`` with independent signal and noise spectra
-``S_x`` and ``S_w``:
+``S_x`` and ``S_w``::
 
     MSE = integral_0^{fs/2} |H(f) - (j 2 pi f)^n e^{-j 2 pi f d}|^2 S_x(f) df
           + integral_0^{fs/2} |H(f)|^2 S_w(f) df

@@ -38,14 +38,7 @@ Kind = Literal["causal", "central"]
 Objective = Literal["mse", "noise_l2", "noise_l1", "delay", "attenuation"]
 KINDS: tuple[str, ...] = ("causal", "central")
 
-__all__ = [
-    "OBJECTIVES",
-    "Candidate",
-    "Design",
-    "DesignRelaxedWarning",
-    "design",
-    "match_cutoff",
-]
+__all__ = ["OBJECTIVES", "Design", "DesignRelaxedWarning", "design", "match_cutoff"]
 
 
 @dataclass(frozen=True)
