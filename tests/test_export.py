@@ -119,6 +119,43 @@ def test_fixed_point_c_is_bit_exact(dtype: str, method: str, input_range: float,
     assert np.max(np.abs(y_phys - ref)) < 2e-2 * np.max(np.abs(ref)) + 2 * q.output_lsb
 
 
+@pytest.mark.parametrize("filt", [
+    FIRFilter([0.75], fs=10.0, order=0, delay=0.0),
+    FIRFilter([10.0, -10.0], fs=10.0, order=1, delay=0.05),
+    FIRFilter([2500.0, -5000.0, 2500.0], fs=50.0, order=2, delay=0.0, lead=1),
+    CausalJacobi(order=0, kappa=1, mu=3, q=2, N=40).fir(fs=200.0, rule="trapezoidal"),
+], ids=["one-tap", "two-tap", "three-tap-central", "smoother"])
+def test_odd_shapes_compile_and_agree(filt: FIRFilter, tmp_path: Path) -> None:
+    """Tiny windows, zero delay, order 0 and 2: every dtype compiles (one library) and
+    matches ``apply`` (double), the rounding bound (float) or the model (q15, q31)."""
+    names = {dt: f"s_{dt}" for dt in ("double", "float", "q15", "q31")}
+    sources = []
+    exports = {}
+    for dt, name in names.items():
+        exports[dt] = export_filter(filt, "c", dtype=dt, name=name)
+        exports[dt].write(tmp_path)
+        ctype = {"double": "double", "float": "float", "q15": "int16_t", "q31": "int32_t"}[dt]
+        (tmp_path / f"{name}_drv.c").write_text(
+            driver(name, ctype).replace("void run(", f"void run_{dt}(").replace(
+                "void run_steps_after_reset(", f"void reset_{dt}("))
+        sources += [f"{name}.c", f"{name}_drv.c"]
+    lib = build(tmp_path, sources)
+    x = _signal(n=120, seed=9)
+    exact = np.convolve(x, filt.taps)[: x.size]
+    y = call(lib, "run_double", x, "double")
+    np.testing.assert_allclose(y, exact, rtol=0, atol=1e-12 * np.max(np.abs(exact)))
+    q32 = exports["float"].quantized
+    assert q32 is not None
+    assert np.all(np.abs(call(lib, "run_float", x, "float") - exact)
+                  <= q32.float32_error_bound(x))
+    for dt in ("q15", "q31"):
+        q = exports[dt].quantized
+        assert q is not None
+        xi = q.quantize_input(x / 1.5)
+        np.testing.assert_array_equal(call(lib, f"run_{dt}", xi, dt).astype(np.int64),
+                                      q.simulate(xi))
+
+
 def test_generated_c_documents_the_design(causal: FIRFilter) -> None:
     out = export_filter(causal, "c", dtype="q31", name="vel")
     text = out.files["vel.c"]
