@@ -211,6 +211,15 @@ def test_differentiate_labels_and_records_the_automatic_design() -> None:
     assert ds["q"].attrs["jd_order"] == 2 and ds["q"].attrs["units"] == "m s-2"
 
 
+def test_differentiate_on_a_dask_backed_array_gives_the_in_memory_values() -> None:
+    pytest.importorskip("dask", reason="dask is an optional extra ([dask])")
+    x = _record(600)
+    got = x.chunk({"time": 200}).jd.differentiate(dim="time", order=1, cutoff=8.0)
+    want = x.jd.differentiate(dim="time", order=1, cutoff=8.0)
+    xr.testing.assert_allclose(got.compute(), want, rtol=1e-12, atol=1e-12)
+    assert got.attrs == want.attrs
+
+
 def test_errors_name_the_problem() -> None:
     x = _record(100)
     with pytest.raises(ValueError, match="dim 'tme' is not a dimension"):
