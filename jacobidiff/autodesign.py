@@ -429,13 +429,12 @@ def _proxy(req: Request, st: _Stack, T: NDArray[np.float64],
     nu = st.nu
     dnu = float(nu[1] - nu[0])
     # cell masses of the densities around each normalized frequency (fs/2 clips them)
-    lo = (nu[None, :] - dnu / 2) / T[:, None]
-    hi = (nu[None, :] + dnu / 2) / T[:, None]
+    edges = np.append(nu - dnu / 2, nu[-1] + dnu / 2)[None, :] / T[:, None]
     total = req.noise.white * white_gain
-    sig = req.signal.cell_mass(lo, hi, req.fs)
+    sig = np.diff(req.signal.cumulative(edges, req.fs), axis=1)
     total = total + scale * np.einsum("ij,ij->i", st.err2, sig)
     if req.noise.density is not None:
-        col = req.noise.cell_mass(lo, hi, req.fs, white=False)
+        col = np.diff(req.noise.cumulative(edges, req.fs, white=False), axis=1)
         total = total + scale * np.einsum("ij,ij->i", st.gain2, col)
     for spec, curve in ((req.signal, st.err2), (req.noise, st.gain2)):
         for fl, power in spec.lines:

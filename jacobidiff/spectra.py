@@ -141,17 +141,22 @@ class Spectrum:
             cache[fs] = (grid, cum)
         return cache[fs]
 
-    def cell_mass(self, lo: ArrayLike, hi: ArrayLike, fs: float, *,
-                  white: bool = True) -> NDArray[np.float64]:
-        """Power (units²) of the white part (unless ``white=False``) and the density between
-        ``lo`` and ``hi`` (Hz, clipped to ``[0, fs/2]``), elementwise; lines excluded."""
-        a = np.clip(np.asarray(lo, dtype=float), 0.0, fs / 2.0)
-        b = np.clip(np.asarray(hi, dtype=float), 0.0, fs / 2.0)
-        out = (2.0 * self.white / fs if white else 0.0) * (b - a)
+    def cumulative(self, f_hz: ArrayLike, fs: float, *, white: bool = True) -> NDArray[np.float64]:
+        """Power (units²) of the white part (unless ``white=False``) and the density on
+        ``[0, f]`` (``f`` clipped to ``[0, fs/2]``), elementwise; lines excluded."""
+        f = np.clip(np.asarray(f_hz, dtype=float), 0.0, fs / 2.0)
+        out = (2.0 * self.white / fs if white else 0.0) * f
         if self.density is not None:
             grid, cum = self._cumulative(fs)
-            out = out + (np.interp(b, grid, cum) - np.interp(a, grid, cum))
+            out = out + np.interp(f, grid, cum)
         return np.asarray(out)
+
+    def cell_mass(self, lo: ArrayLike, hi: ArrayLike, fs: float, *,
+                  white: bool = True) -> NDArray[np.float64]:
+        """Power (units²) between ``lo`` and ``hi`` (Hz), elementwise (see
+        :meth:`cumulative`)."""
+        return np.asarray(self.cumulative(hi, fs, white=white)
+                          - self.cumulative(lo, fs, white=white))
 
     def __add__(self, other: Spectrum) -> Spectrum:
         if not isinstance(other, Spectrum):
@@ -338,16 +343,16 @@ def tap_mse(taps: NDArray[np.float64], lags: ArrayLike, fs: float, order: int,
     f = k * fs / m
     resp = np.fft.rfft(h, n=m, axis=-1) * np.exp(2j * np.pi * np.outer(lag, k) / m)
     ideal = (2j * np.pi * f) ** order
-    half = fs / m / 2.0
+    edges = np.append(f - fs / m / 2.0, fs / 2.0)
     total = np.zeros(h.shape[0])
     if signal is not None:
-        mass = signal.cell_mass(f - half, f + half, fs)
+        mass = np.diff(signal.cumulative(edges, fs))
         total += np.einsum("ij,j->i", np.abs(resp - ideal) ** 2, mass)
         total += _lines(h, lag, fs, order, signal, ideal=True)
     if noise is not None:
         total += noise.white * np.einsum("ij,ij->i", h, h)
         if noise.density is not None:
-            mass = noise.cell_mass(f - half, f + half, fs, white=False)
+            mass = np.diff(noise.cumulative(edges, fs, white=False))
             total += np.einsum("ij,j->i", np.abs(resp) ** 2, mass)
         total += _lines(h, lag, fs, order, noise, ideal=False)
     return total
