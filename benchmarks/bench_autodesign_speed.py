@@ -29,10 +29,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from _report import machine_line, median_time, write_section  # noqa: E402
+from _report import machine_line, median_time, write_section
 
-from jacobidiff import autodesign, design, designs, discretization, rejection  # noqa: E402
-from jacobidiff.spectra import estimate_spectra  # noqa: E402
+from jacobidiff import autodesign, design, designs, discretization, rejection
+from jacobidiff.spectra import estimate_spectra
 
 
 def _clear_caches() -> None:
