@@ -138,11 +138,11 @@ def main() -> int:
             times.append((time.perf_counter() - start) * 1e3)
         qlines.append(f"| {ntaps} | " + " | ".join(f"{t:.1f}" for t in times) + " |")
         print(qlines[-1], flush=True)
+    version = subprocess.run([cc, "--version"], capture_output=True, text=True).stdout
     body = (
         "## Exported C filter per sample, and quantization (`python benchmarks/"
         "bench_export.py`)\n\n"
-        f"Machine: {machine_line()}; compiler: "
-        f"{subprocess.run([cc, '--version'], capture_output=True, text=True).stdout.splitlines()[0]}."
+        f"Machine: {machine_line()}; compiler: {version.splitlines()[0]}."
         "\n\nCausal Jacobi n=1 κ=μ=2 q=1 (exact taps). C: `process_block` over 200 000 "
         "samples, timed inside C, median of 7, `cc -std=c99 -O2`; Python baselines with "
         "scalar pushes in the same process (numpy: the 10-line doubled ring buffer and one "
