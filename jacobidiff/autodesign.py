@@ -959,3 +959,33 @@ def _label(obj: _JacobiBase, req: Request) -> str:
     xi = "" if req.kind == "central" else f" xi={obj._xi_value:.4g}"
     return (f"{req.kind} Jacobi n={obj.order} κ={obj.kappa:g} μ={obj.mu:g} q={obj.q} "
             f"T={obj.window(req.fs):g}s{xi} (exact)")
+
+
+def nested_edge_filter(outer: FIRFilter, cutoff: float, *, samples: int,
+                       signal: Spectrum | None = None,
+                       noise: Spectrum | None = None) -> FIRFilter | None:
+    """The shorter central design that estimates the boundary samples of ``outer``.
+
+    Among the central designs ``EDGE_FAMILIES`` tuned to ``cutoff`` (Hz) and not longer than
+    ``outer``, the one whose boundary estimates (its complete windows, then its own
+    boundary kernels) have the smallest summed MSE on a record of ``samples`` under the
+    models (defaults of :func:`default_models`); use it as ``outer.with_edges(inner)``.
+    ``None`` when ``outer`` is not centred (zero delay) or no design is short enough.
+
+    Examples
+    --------
+    >>> from jacobidiff import design
+    >>> from jacobidiff.autodesign import nested_edge_filter
+    >>> outer = design(1, 20.0, 1000.0, kind="central", kappa=2, mu=2, q=20).filter
+    >>> inner = nested_edge_filter(outer, 20.0, samples=2000)
+    >>> inner is not None and inner.ntaps < outer.ntaps
+    True
+    """
+    if outer.lead == 0 or abs(outer.delay) > 1e-12:
+        return None
+    sig, noi = default_models(cutoff, outer.fs, signal, noise)
+    req = Request(order=outer.order, target=cutoff, fs=outer.fs, kind="central", kappa=None,
+                  mu=None, q=None, xi=None, rule="exact", minimize="mse", signal=sig,
+                  noise=noi, max_delay=None, min_attenuation=None, stopband=None,
+                  samples=samples, reject=(), kappas=KAPPAS, qs=None)
+    return _EdgeBank(req).best(outer.ntaps - 1)[1]
