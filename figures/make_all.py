@@ -29,6 +29,7 @@ def commands(quick: bool, out: Path) -> list[list[str]]:
         [py, str(HERE / "modfunc_fig2_1.py"), *q, "--outdir", str(out)],
         [py, str(HERE / "robid_tables.py"), *q, "--out", str(out)],
         [py, str(HERE / "robid_online.py"), *q, "--out", str(out)],
+        [py, str(HERE / "pareto.py"), *q, "--out", str(out)],
         [py, str(HERE / "emps_validation.py"), "--out", str(out)],
         *([] if quick else [[py, str(HERE / "emps_comparison.py")],
                             [py, str(HERE / "gallery.py")]]),

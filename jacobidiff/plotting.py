@@ -182,11 +182,13 @@ register_filter_extension("response_plot", bode_plot)
 
 
 def pareto_plot(front: ParetoFront, ax: Any = None) -> tuple[Figure, Any]:
-    """Draw a :class:`~jacobidiff.pareto.ParetoFront`: noise gain against window length.
+    """Draw a :class:`~jacobidiff.pareto.ParetoFront`: noise gain against window or delay.
 
-    Every candidate is a grey dot; the non-dominated ones are coloured by their stopband
-    attenuation (dB) and labelled ``kappa/mu, q``. For causal fronts the marker size grows
-    with the delay.
+    Central fronts: noise gain against window length (taps). Causal fronts: noise gain
+    against delay (ms), the marker size growing with the window. Every candidate is a grey
+    dot; the non-dominated ones are coloured by their stopband attenuation (dB) and, when
+    there are at most 30, labelled ``kappa, q`` (``kappa/mu, q`` when they differ). The
+    noise axis spans the front; dominated candidates far above it are left out of view.
 
     Parameters
     ----------
@@ -219,24 +221,33 @@ def pareto_plot(front: ParetoFront, ax: Any = None) -> tuple[Figure, Any]:
         fig, ax = plt.subplots(figsize=(7.0, 4.2))
     else:
         fig = ax.figure
-    ax.scatter([p.ntaps for p in front.candidates], [p.noise_l2 for p in front.candidates],
-               s=10, color="0.75", label="dominated", zorder=1)
+    causal = front.kind == "causal"
+
+    def xs(points: Sequence[Any]) -> NDArray[np.float64]:
+        return np.array([1e3 * p.delay if causal else p.ntaps for p in points], dtype=float)
+
+    ax.scatter(xs(front.candidates), [p.noise_l2 for p in front.candidates], s=10,
+               color="0.75", label="dominated", zorder=1)
     att = np.array([p.attenuation for p in front.table], dtype=float)
-    delays = np.array([p.delay for p in front.table], dtype=float)
-    sizes = (30.0 + 170.0 * delays / delays.max() if front.kind == "causal" and delays.max() > 0
-             else np.full(len(front.table), 40.0))
-    points = ax.scatter([p.ntaps for p in front.table], [p.noise_l2 for p in front.table],
-                        c=np.nan_to_num(att, nan=0.0), s=sizes, cmap="viridis",
-                        edgecolors="k", linewidths=0.5, label="non-dominated", zorder=2)
-    for p in front.table:
-        ka = f"{p.kappa:g}" if p.kappa == p.mu else f"{p.kappa:g}/{p.mu:g}"
-        ax.annotate(f"{ka}, {p.q}", (p.ntaps, p.noise_l2), fontsize=6,
-                    xytext=(3, 3), textcoords="offset points")
+    taps = np.array([p.ntaps for p in front.table], dtype=float)
+    sizes = 15.0 + 150.0 * taps / taps.max() if causal else np.full(taps.shape, 40.0)
+    gains = np.array([p.noise_l2 for p in front.table], dtype=float)
+    points = ax.scatter(xs(front.table), gains, c=np.nan_to_num(att, nan=0.0), s=sizes,
+                        cmap="viridis", edgecolors="k", linewidths=0.5,
+                        label="non-dominated", zorder=2)
+    if len(front.table) <= 30:
+        for p, x in zip(front.table, xs(front.table), strict=True):
+            ka = f"{p.kappa:g}" if p.kappa == p.mu else f"{p.kappa:g}/{p.mu:g}"
+            ax.annotate(f"{ka}, {p.q}", (x, p.noise_l2), fontsize=6, xytext=(3, 3),
+                        textcoords="offset points")
+    span = float(gains.max() - gains.min()) or float(gains.max())
+    ax.set_ylim(float(gains.min()) - 0.1 * span, float(gains.max()) + 0.25 * span)
     fig.colorbar(points, ax=ax, label=f"attenuation beyond {front.stopband:g} Hz (dB)")
-    ax.set_xlabel("window (taps)")
+    ax.set_xlabel("delay (ms)" if causal else "window (taps)")
     ax.set_ylabel("noise gain sqrt(Σh²)")
+    labels = "κ/μ, q; size: window" if causal else "κ, q"
     ax.set_title(f"{front.kind} Jacobi, order {front.order}, cutoff {front.target:g} Hz at "
-                 f"{front.fs:g} Hz (labels: κ, q)", fontsize=9)
+                 f"{front.fs:g} Hz ({labels})", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=7, loc="upper right")
     return fig, ax
