@@ -23,7 +23,12 @@ import numpy as np
 import panel as pn
 from bokeh.models import ColumnDataSource
 from bokeh.models.annotations import Span
-from bokeh.models.widgets.tables import DataTable, NumberFormatter, StringFormatter, TableColumn
+from bokeh.models.widgets.tables import (
+    DataTable,
+    ScientificFormatter,
+    StringFormatter,
+    TableColumn,
+)
 from bokeh.palettes import Category10
 from bokeh.plotting import figure
 
@@ -49,7 +54,7 @@ _COLORS = Category10[10]
 #: Longest window drawn as stems (longer ones as a line).
 STEM_TAPS = 400
 #: Indices of the tabs computed only while shown.
-TIME_TAB, EXPORT_TAB = 2, 3
+TABLE_TAB, TIME_TAB, EXPORT_TAB = 1, 2, 3
 _TABLE_FIELDS: tuple[tuple[str, str], ...] = (
     ("name", "filter"), ("cutoff_hz", "cutoff (Hz)"), ("delay_s", "delay (s)"),
     ("ntaps", "taps"), ("exactness_degree", "exact degree"), ("noise_l1", "Σ|h| (s^-n)"),
@@ -75,6 +80,14 @@ def _same(a: Any, b: Any) -> bool:
         return bool(np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True))
     except (TypeError, ValueError):
         return bool(list(a) == list(b))
+
+
+def _columns(fields: Sequence[tuple[str, str]]) -> list[TableColumn]:
+    """Table columns: text for names and kinds, numbers with 6 significant digits."""
+    return [TableColumn(field=key, title=title, width=420 if key == "name" else 100,
+                        formatter=StringFormatter() if key in ("name", "kind", "feasible")
+                        else ScientificFormatter(precision=6))
+            for key, title in fields]
 
 
 def _text(export: Any, r: model.Realized) -> str:
@@ -145,7 +158,7 @@ class Designer:
     # --- construction --------------------------------------------------------------------
     def _frequency_plots(self) -> list[Any]:
         tools = "pan,wheel_zoom,box_zoom,reset,save"
-        mag = figure(height=260, sizing_mode="stretch_width", x_axis_type="log", tools=tools,
+        mag = figure(height=320, sizing_mode="stretch_width", x_axis_type="log", tools=tools,
                      title="magnitude (dB), cutoff dashed", x_axis_label="f (Hz)",
                      y_axis_label="|H| (dB)")
         xr = mag.x_range
@@ -161,23 +174,29 @@ class Designer:
         for fig, key in ((mag, "magnitude"), (phase, "phase"), (gd, "group-delay"),
                          (amp, "amplitude")):
             over = self.sources[f"overlay-{key}"]
+            labels: dict[str, Any] = ({"legend_field": "label"} if fig is mag else {})
             fig.multi_line("xs", "ys", source=over, line_color="color", line_width=1.5,
-                           legend_field="label")
+                           **labels)
+            design_label: dict[str, Any] = {"legend_label": "design"} if fig is mag else {}
             fig.line("f", "y", source=self.sources[key], line_width=2.5, color=_COLORS[0],
-                     legend_label="design")
-            fig.legend.location = "bottom_left"
-            fig.legend.label_text_font_size = "8pt"
-            fig.legend.click_policy = "hide"
+                     **design_label)
         mag.line("f", "ideal", source=self.sources["magnitude"], color="black",
                  line_dash="dotted", legend_label="ideal (jω)^n")
         amp.line("f", "ideal", source=self.sources["amplitude"], color="black",
-                 line_dash="dotted", legend_label="ideal")
+                 line_dash="dotted")
+        # one legend for the linked plots, below the magnitude so it hides no curve and the
+        # plots keep the same width
+        legend = mag.legend[0]
+        legend.label_text_font_size = "8pt"
+        legend.click_policy = "hide"
+        legend.orientation = "horizontal"
+        legend.ncols = 3
+        mag.add_layout(legend, "below")
         mag.add_layout(self.cutoff_span)
         # stems for short windows; a line for long ones (10^4 stems are slow to paint)
-        self.stems: list[Any] = [taps.segment("k", 0, "k", "h", source=self.sources["taps"],
-                                   color=_COLORS[0]),
-                      taps.scatter("k", "h", source=self.sources["taps"], size=3,
-                                   color=_COLORS[0])]
+        stems = taps.segment("k", 0, "k", "h", source=self.sources["taps"], color=_COLORS[0])
+        marks = taps.scatter("k", "h", source=self.sources["taps"], size=3, color=_COLORS[0])
+        self.stems: list[Any] = [stems, marks]
         self.taps_line = taps.line("k", "h", source=self.sources["taps"], color=_COLORS[0],
                                    visible=False)
         return [mag, phase, gd, amp, taps]
@@ -233,6 +252,7 @@ class Designer:
         mag, phase, gd, amp, taps = self.plots
         runners = self._table("runners-up", [])
         self.runners_table = runners
+        self.summary_table = self._table("summary", _TABLE_FIELDS)
         frequency = pn.Column(pn.Row(self.status, self.cutoff_status), pn.pane.Bokeh(mag),
                               pn.pane.Bokeh(phase), pn.pane.Bokeh(gd), pn.pane.Bokeh(amp),
                               pn.pane.Bokeh(taps), sizing_mode="stretch_width")
@@ -240,7 +260,7 @@ class Designer:
             pn.pane.Markdown("Figures of merit of the design and its overlays (cutoff: "
                              "-3 dB of the normalized amplitude; noise gains in s^-n; the "
                              "truncation bound is the coefficient times max|x^(d+1)|)."),
-            pn.pane.Bokeh(self._table("summary", _TABLE_FIELDS)),
+            pn.pane.Bokeh(self.summary_table),
             pn.pane.Markdown("**Runners-up of the automatic design** (best first)"),
             pn.pane.Bokeh(runners), sizing_mode="stretch_width")
         time = pn.Column(
@@ -280,11 +300,7 @@ class Designer:
         return pn.Row(controls, self.tabs, sizing_mode="stretch_width")
 
     def _table(self, name: str, fields: Sequence[tuple[str, str]]) -> DataTable:
-        cols = [TableColumn(field=key, title=title,
-                            formatter=StringFormatter() if key == "name"
-                            else NumberFormatter(format="0.[000000]"))
-                for key, title in fields]
-        return DataTable(source=self.sources[name], columns=cols, height=160,
+        return DataTable(source=self.sources[name], columns=_columns(fields), height=160,
                          sizing_mode="stretch_width", index_position=None, name=f"table-{name}")
 
     def _download(self, what: str) -> Any:
@@ -362,6 +378,11 @@ class Designer:
             self._draw_tab(active)
 
     def _draw_tab(self, active: int) -> None:
+        if active == TABLE_TAB:  # a DataTable updated while hidden shows stale rows: new
+            # columns make it draw again
+            self.summary_table.columns = _columns(_TABLE_FIELDS)
+            self.runners_table.columns = _columns(
+                [(c.field, c.title or c.field) for c in self.runners_table.columns])
         if active not in self._stale or self.realized is None:
             return
         self._stale.discard(active)
@@ -409,7 +430,7 @@ class Designer:
                                for key, _ in _TABLE_FIELDS})
         self.cutoff_span.location = rows[0].cutoff_hz
         if [c.field for c in self.runners_table.columns] != columns:
-            self.runners_table.columns = [TableColumn(field=c, title=c) for c in columns]
+            self.runners_table.columns = _columns([(c, c) for c in columns])
         _update(s["runners-up"], {c: [_cell(row[i]) for row in ranking]
                                   for i, c in enumerate(columns)})
         self.cutoff_status.object = f"cutoff {rows[0].cutoff_hz:.6g} Hz (-3 dB)"
