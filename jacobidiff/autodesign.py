@@ -167,7 +167,7 @@ def default_models(target: float, fs: float, signal: Spectrum | None,
                    noise: Spectrum | None) -> tuple[Spectrum, Spectrum]:
     """The signal and noise models used when one or both are not given (module docs)."""
     if signal is None and noise is None:
-        return band_limited(target, 1.0), white_noise(math.sqrt(fs / 2.0))
+        return _default_pair(float(target), float(fs))
     if noise is None:
         assert signal is not None
         level = float(signal.psd(np.array([target]), fs)[0])
@@ -180,6 +180,12 @@ def default_models(target: float, fs: float, signal: Spectrum | None,
             level = max(noise.variance(fs), 1e-300) * 2.0 / fs
         return band_limited(target, level), noise
     return signal, noise
+
+
+@functools.lru_cache(maxsize=64)
+def _default_pair(target: float, fs: float) -> tuple[Spectrum, Spectrum]:
+    # cached: the same model objects for the same request, so caches keyed by them hit
+    return band_limited(target, 1.0), white_noise(math.sqrt(fs / 2.0))
 
 
 # --- families and their normalized profiles ---------------------------------------------
@@ -652,7 +658,8 @@ def search(req: Request, strict: bool) -> Outcome:
         # the next few too, so that the runner-up table and relaxation have a choice
         finalists = [fam for _, fam in scored[:FINALISTS + 2]]
     ev = _Evaluator(req)
-    edges = _EdgeBank(req) if req.samples is not None and req.kind == "central" else None
+    edges = (_edge_bank(req.order, req.target, req.fs, req.samples, req.signal, req.noise)
+             if req.samples is not None and req.kind == "central" else None)
     results: list[tuple[Candidate, _Realized, FIRFilter | None, dict[str, float]]] = []
     for fam in finalists:
         prof = profile(req.kind, req.order, *fam)
@@ -850,6 +857,7 @@ class _EdgeBank:
     def __init__(self, req: Request) -> None:
         self.req = req
         self.entries: list[tuple[int, float, float, float, Family]] = []
+        self._built: dict[tuple[Family, int], FIRFilter] = {}
         sub = dataclasses.replace(req, reject=())
         ev = _Evaluator(sub)
         for k, q in EDGE_FAMILIES:
@@ -877,9 +885,10 @@ class _EdgeBank:
                 best_sum, best_entry = total, (fam, N_in)
         if best_entry is None:
             return math.inf, None
-        fam, N_in = best_entry
-        sub = dataclasses.replace(self.req, reject=())
-        return best_sum, build_filter(sub, fam, N_in)
+        if best_entry not in self._built:
+            sub = dataclasses.replace(self.req, reject=())
+            self._built[best_entry] = build_filter(sub, *best_entry)
+        return best_sum, self._built[best_entry]
 
 
 def _rank(req: Request, results: list[tuple[Candidate, _Realized, FIRFilter | None,
@@ -984,8 +993,15 @@ def nested_edge_filter(outer: FIRFilter, cutoff: float, *, samples: int,
     if outer.lead == 0 or abs(outer.delay) > 1e-12:
         return None
     sig, noi = default_models(cutoff, outer.fs, signal, noise)
-    req = Request(order=outer.order, target=cutoff, fs=outer.fs, kind="central", kappa=None,
-                  mu=None, q=None, xi=None, rule="exact", minimize="mse", signal=sig,
-                  noise=noi, max_delay=None, min_attenuation=None, stopband=None,
-                  samples=samples, reject=(), kappas=KAPPAS, qs=None)
-    return _EdgeBank(req).best(outer.ntaps - 1)[1]
+    return _edge_bank(outer.order, cutoff, outer.fs, samples, sig, noi).best(outer.ntaps - 1)[1]
+
+
+@functools.lru_cache(maxsize=32)
+def _edge_bank(order: int, target: float, fs: float, samples: int, signal: Spectrum,
+               noise: Spectrum) -> _EdgeBank:
+    """The inner designs of a request (cached; spectra are keyed by identity)."""
+    req = Request(order=order, target=target, fs=fs, kind="central", kappa=None, mu=None,
+                  q=None, xi=None, rule="exact", minimize="mse", signal=signal, noise=noise,
+                  max_delay=None, min_attenuation=None, stopband=None, samples=samples,
+                  reject=(), kappas=KAPPAS, qs=None)
+    return _EdgeBank(req)

@@ -293,3 +293,39 @@ def test_causal_search_uses_unequal_exponents() -> None:
     pairs = {(c.kappa, c.mu) for c in d.runners_up} | {(d.design.kappa, d.design.mu)}
     assert any(k != m for k, m in pairs)
     assert isinstance(d.design, CausalJacobi)
+
+
+@pytest.mark.slow
+def test_source_signal_within_5_percent_of_the_brute_force_grid() -> None:
+    """κ = μ ∈ {0, .5, 1, 2, 3, 4}, q ≤ 30, every window from 0.4 to 2.5 times the
+    cutoff-matched one: the automatic central design is within 5 % of the grid's best RMSE
+    on the §3.2.2 signal (first and last 100 samples left out)."""
+    from scipy import signal as sps
+
+    from figures.chapter3 import noise_causal, signal_and_derivatives
+    from jacobidiff.autodesign import fast_taps
+
+    fs = 1000.0
+    t = np.arange(0, 5, 1 / fs)
+    x, dx, _ = signal_and_derivatives(t)
+    y = x + noise_causal(t, np.random.default_rng(1))
+
+    def rmse_of_taps(h: np.ndarray) -> float:
+        lead = (h.size - 1) // 2
+        est = sps.fftconvolve(y, h, mode="full")[lead:lead + y.size]
+        est[: h.size - 1 - lead] = np.nan
+        est[y.size - lead:] = np.nan
+        e = est[100:-100] - dx[100:-100]
+        return float(np.sqrt(np.nanmean(e ** 2)))
+
+    best = math.inf
+    for k in (0.0, 0.5, 1.0, 2.0, 3.0, 4.0):
+        for q in range(0, 31, 2):  # odd q repeats q - 1 for central kappa = mu
+            n_c = design(1, 20.0, fs, kind="central", kappa=k, mu=k, q=q).N
+            for N in range(max(q + 2, int(0.4 * n_c)) // 2 * 2, int(2.5 * n_c), 2):
+                if N + 1 > y.size - 200:
+                    break
+                best = min(best, rmse_of_taps(fast_taps("central", 1, k, k, q, "optimal", N,
+                                                        fs)[0]))
+    auto = rmse_of_taps(design(1, 20.0, fs, kind="central").filter.taps)
+    assert auto <= 1.05 * best, (auto, best)
