@@ -510,8 +510,10 @@ class _Evaluator:
             # the cutoff falls as N grows: only the neighbour on the target's side can be closer
             best_n, best_fc = N, fc
             side = N + step if fc > req.target else N - step
+            bracketed = False
             if lo <= side <= hi and math.isfinite(fc):
                 c = self.realize(fam, side)[2]
+                bracketed = math.isfinite(c) and min(c, fc) <= req.target <= max(c, fc)
                 if math.isfinite(c) and (abs(math.log(c / req.target))
                                          < abs(math.log(fc / req.target))):
                     best_n, best_fc = side, c
@@ -520,7 +522,7 @@ class _Evaluator:
         if not math.isfinite(best_fc):
             return None
         taps, lag, _ = self.realize(fam, best_n)
-        reaches = _reaches(best_fc, req.target, best_n, lo, hi, step, self, fam)
+        reaches = bracketed or _reaches(best_fc, req.target, best_n, lo, hi, step, self, fam)
         return _Realized(fam, best_n, taps, lag, best_fc, reaches)
 
 
