@@ -3,7 +3,7 @@
 ``jacobidiff gui`` serves it on 127.0.0.1; in Jupyter, ``pn.extension()`` then
 ``jacobidiff.gui.app()``. The computations live in :mod:`jacobidiff.gui.model` and
 :mod:`jacobidiff.gui.signals` (no Panel needed), the state in
-:mod:`jacobidiff.gui.state` (``param``), the layout in :mod:`jacobidiff.gui.app` (Panel,
+:mod:`jacobidiff.gui.state` (``param``), the layout in :mod:`jacobidiff.gui.layout` (Panel,
 imported only when :func:`app` or :func:`serve` is called).
 """
 
@@ -15,14 +15,14 @@ __all__ = ["app", "serve"]
 
 
 def app(*args: Any, **kwargs: Any) -> Any:
-    """The designer's Panel layout; see :func:`jacobidiff.gui.app.app`."""
-    from .app import app as _app
+    """The designer's Panel layout; see :func:`jacobidiff.gui.layout.app`."""
+    from .layout import app as _app
 
     return _app(*args, **kwargs)
 
 
 def serve(*args: Any, **kwargs: Any) -> Any:
-    """Serve the designer on 127.0.0.1; see :func:`jacobidiff.gui.app.serve`."""
-    from .app import serve as _serve
+    """Serve the designer on 127.0.0.1; see :func:`jacobidiff.gui.layout.serve`."""
+    from .layout import serve as _serve
 
     return _serve(*args, **kwargs)

@@ -1,6 +1,6 @@
 """What the designer computes, as pure functions of its settings (no Panel, no browser).
 
-The browser app (:mod:`jacobidiff.gui.app`) only displays what these functions return, so
+The browser app (:mod:`jacobidiff.gui.layout`) only displays what these functions return, so
 every number it shows can be tested here against the library directly:
 
 * :func:`realize` turns :class:`DesignSettings` into the filter (tuned to a cutoff, or

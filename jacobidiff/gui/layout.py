@@ -272,13 +272,13 @@ class Designer:
             self.errors["signal"], self.signal_status,
             pn.pane.Bokeh(self.time_plots[0]), pn.pane.Bokeh(self.time_plots[1]),
             sizing_mode="stretch_width")
+        wide = {"disabled": True, "sizing_mode": "stretch_width"}
         self.spec_text = w.TextAreaInput(label="spec JSON (jacobidiff compare --spec)",
-                                         disabled=True, height=220,
-                                         css_classes=["jd-spec"])
-        self.snippet_text = w.TextAreaInput(label="Python", disabled=True, height=180,
-                                            css_classes=["jd-snippet"])
-        self.header_text = w.TextAreaInput(label="C header", disabled=True, height=180,
-                                           css_classes=["jd-header"])
+                                         height=240, css_classes=["jd-spec"], **wide)
+        self.snippet_text = w.TextAreaInput(label="Python", height=160,
+                                            css_classes=["jd-snippet"], **wide)
+        self.header_text = w.TextAreaInput(label="C header", height=240,
+                                           css_classes=["jd-header"], **wide)
         downloads = pn.Row(
             w.FileDownload(callback=self._download("spec"), filename="design.json",
                            label="spec JSON", css_classes=["jd-download-spec"]),
