@@ -144,6 +144,7 @@ class Request:
     reject: tuple[float, ...]
     kappas: tuple[float, ...]
     qs: tuple[int, ...] | None
+    free_window: bool = False
 
     @property
     def step(self) -> int:
@@ -675,6 +676,8 @@ def search(req: Request, strict: bool) -> Outcome:
     if not results:
         # last resort (tiny records, extreme targets): the shortest q = 0 design
         results = _fallback(req, ev, edges)
+    if req.free_window:
+        results = _free_windows(req, ev, edges, results)
     ranked, active, relaxed = _rank(req, results)
     if relaxed:
         msg = (f"design request infeasible as stated (order={req.order}, cutoff={req.target:g} "
@@ -699,6 +702,55 @@ def search(req: Request, strict: bool) -> Outcome:
     return Outcome(filter=filt, best=cand, runners_up=tuple(r[0] for r in ranked[1:]),
                    active_constraints=active, relaxed=relaxed, edge_filter=inner,
                    step_cutoffs=(neighbour(real.N + step), neighbour(real.N - step)))
+
+
+#: Finalists whose window is also optimized when the window is free.
+FREE_WINDOW_FINALISTS = 3
+
+
+def _free_windows(req: Request, ev: _Evaluator, edges: _EdgeBank | None,
+                  results: list[tuple[Candidate, _Realized, FIRFilter | None,
+                                      dict[str, float]]]
+                  ) -> list[tuple[Candidate, _Realized, FIRFilter | None, dict[str, float]]]:
+    """With a signal model, the MSE also chooses the window of the best few families.
+
+    The profile predicts the MSE over windows from half to twice the cutoff-matched one;
+    the predicted best and its two neighbours are realized and measured exactly.
+    """
+    best = sorted(results, key=lambda r: (not r[0].feasible, r[0].objective_value))
+    out = list(results)
+    seen = {(r[1].fam, r[1].N) for r in results}
+    for cand, real, _, _ in best[:FREE_WINDOW_FINALISTS]:
+        fam = real.fam
+        st = _stack(req.kind, req.order, (fam,))
+        if not st.fams:
+            continue
+        n_min, n_max = _window_limits(req, int(st.degree[0]))
+        step = req.step
+        grid = np.unique([_snap(real.N * r, req, n_min, n_max)
+                          for r in np.exp(np.linspace(math.log(0.5), math.log(2.0), 41))])
+        T = grid / req.fs
+        pred = _proxy(req, _Stack(fams=st.fams * grid.size, nu=st.nu,
+                                  err2=np.repeat(st.err2, grid.size, axis=0),
+                                  gain2=np.repeat(st.gain2, grid.size, axis=0),
+                                  nu_c=np.repeat(st.nu_c, grid.size),
+                                  l2sq=np.repeat(st.l2sq, grid.size),
+                                  l1=np.repeat(st.l1, grid.size), xi=np.repeat(st.xi, grid.size),
+                                  degree=np.repeat(st.degree, grid.size)), T, grid.astype(float))
+        centre = int(grid[int(np.argmin(pred))])
+        for N in (centre - step, centre, centre + step):
+            if not n_min <= N <= n_max or (fam, N) in seen:
+                continue
+            seen.add((fam, N))
+            try:
+                taps, lag, fc = ev.realize(fam, N)
+            except (ValueError, np.linalg.LinAlgError):
+                continue
+            if not math.isfinite(fc):
+                continue
+            out.append(_measure(req, _Realized(fam, N, taps, lag, fc, True), edges))
+        del cand
+    return out
 
 
 def _probe(req: Request, fams: Sequence[Family]) -> None:

@@ -296,7 +296,10 @@ def design(order: int, cutoff: float, fs: float, kind: Kind = "causal",
         ``reject`` needs ``"exact"``.
     minimize : {"mse", "noise_l2", "noise_l1", "delay", "attenuation"}, default "mse"
         ``"mse"``: the predicted mean-square error (:func:`jacobidiff.spectra.predicted_mse`
-        with ``signal`` and ``noise``); ``"noise_l2"`` / ``"noise_l1"``: ``sqrt(sum h^2)`` /
+        with ``signal`` and ``noise``; when ``signal`` is given, the window of the best
+        families may also move off the cutoff-matched one, from half to twice it, if that
+        lowers the predicted MSE — :attr:`Design.cutoff` reports the achieved cutoff);
+        ``"noise_l2"`` / ``"noise_l1"``: ``sqrt(sum h^2)`` /
         ``sum |h|`` among windows with cutoff at or above the target; ``"delay"`` (s);
         ``"attenuation"``: maximize the attenuation beyond ``stopband``. ``None`` is
         ``"mse"``.
@@ -390,8 +393,9 @@ def design(order: int, cutoff: float, fs: float, kind: Kind = "causal",
     sig_m, noi_m = default_models(target, fs, sig, noi)
     constrained = (delay_v is not None or att_v is not None or samples_v is not None
                    or bool(reject_v))
+    free_window = objective == "mse" and sig is not None
     if (kappa_v is not None and mu_v is not None and q_v is not None and not constrained
-            and objective == "mse"):
+            and objective == "mse" and not free_window):
         tuned = _tune_window(kind, order, target, fs, kappa_v, mu_v, q_v,
                              "optimal" if xi_v is None else xi_v, rule)
         f = tuned.filter
@@ -401,7 +405,8 @@ def design(order: int, cutoff: float, fs: float, kind: Kind = "causal",
     req = Request(order=order, target=target, fs=fs, kind=kind, kappa=kappa_v, mu=mu_v,
                   q=q_v, xi=xi_v, rule=rule, minimize=objective, signal=sig_m, noise=noi_m,
                   max_delay=delay_v, min_attenuation=att_v, stopband=stop_v,
-                  samples=samples_v, reject=reject_v, kappas=ks, qs=qv)
+                  samples=samples_v, reject=reject_v, kappas=ks, qs=qv,
+                  free_window=free_window)
     out = search(req, strict=bool(strict))
     best = out.best
     return Design(filter=out.filter, design=out.filter.design, target=target,

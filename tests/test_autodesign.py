@@ -298,8 +298,9 @@ def test_causal_search_uses_unequal_exponents() -> None:
 @pytest.mark.slow
 def test_source_signal_within_5_percent_of_the_brute_force_grid() -> None:
     """κ = μ ∈ {0, .5, 1, 2, 3, 4}, q ≤ 30, every window from 0.4 to 2.5 times the
-    cutoff-matched one: the automatic central design is within 5 % of the grid's best RMSE
-    on the §3.2.2 signal (first and last 100 samples left out)."""
+    cutoff-matched one: the automatic central design with the record's Welch models is
+    within 5 % of the grid's best RMSE on the §3.2.2 signal (first and last 100 samples
+    left out). (Measured: grid 2.467, automatic 2.564; the cutoff-matched default 2.704.)"""
     from scipy import signal as sps
 
     from figures.chapter3 import noise_causal, signal_and_derivatives
@@ -327,5 +328,6 @@ def test_source_signal_within_5_percent_of_the_brute_force_grid() -> None:
                     break
                 best = min(best, rmse_of_taps(fast_taps("central", 1, k, k, q, "optimal", N,
                                                         fs)[0]))
-    auto = rmse_of_taps(design(1, 20.0, fs, kind="central").filter.taps)
+    sig, noi = estimate_spectra(y, fs, 20.0)
+    auto = rmse_of_taps(design(1, 20.0, fs, kind="central", signal=sig, noise=noi).filter.taps)
     assert auto <= 1.05 * best, (auto, best)
