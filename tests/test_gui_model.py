@@ -280,6 +280,40 @@ def test_designer_specific_errors_name_their_field() -> None:
     assert model.parse_frequencies(" 50 100,150 ") == (50.0, 100.0, 150.0)
 
 
+def test_windows_too_long_to_draw_are_refused_before_realization() -> None:
+    for change, field in (({"window": "N", "N": 2_000_000}, "N"),
+                          ({"window": "T", "T": 1e4}, "T"),
+                          ({"fs": 1e7, "cutoff": 1.0}, "cutoff")):
+        with pytest.raises(SettingsError, match="up to 200000 sampling intervals") as info:
+            realize(replace(DesignSettings(), **change))
+        assert info.value.field == field
+
+
+@settings(max_examples=40, deadline=None)
+@given(kind=st.sampled_from(["causal", "central", "other"]),
+       order=st.integers(-2, 25), fs=st.floats(-10.0, 1e5) | st.just(math.nan),
+       window=st.sampled_from(["cutoff", "T", "N"]),
+       cutoff=st.floats(-1.0, 1e4) | st.sampled_from([math.nan, math.inf]),
+       T=st.floats(-1.0, 50.0) | st.just(math.nan), N=st.integers(-5, 300_000),
+       kappa=st.floats(-3.0, 2000.0) | st.just(math.nan), q=st.integers(-2, 60),
+       xi=st.sampled_from(["optimal", "0", "0.3", "1.5", "x", ""]),
+       rule=st.sampled_from(["exact", "trapezoidal", "midpoint", "simpson", "product", "bad"]))
+def test_any_input_realizes_or_gives_a_readable_error(kind: str, order: int, fs: float,
+                                                      window: str, cutoff: float, T: float,
+                                                      N: int, kappa: float, q: int, xi: str,
+                                                      rule: str) -> None:
+    s = DesignSettings(kind=kind, order=order, fs=fs, window=window, cutoff=cutoff, T=T, N=N,
+                       kappa=kappa, mu=2.0, q=q, xi=xi, rule=rule)
+    try:
+        r = realize(s)
+    except (ValueError, TypeError) as exc:
+        message = str(exc)
+        assert message and "\n" not in message and "Traceback" not in message
+        return
+    assert r.filter.ntaps <= model.MAX_INTERVALS + 1
+    assert np.all(np.isfinite(r.filter.taps))
+
+
 def test_builtin_signals_and_estimate() -> None:
     fine = builtin_signal("clean", 1e5, 1, duration=0.01)
     np.testing.assert_allclose(np.gradient(fine.x, fine.t)[1:-1], fine.truth[1:-1], rtol=0,

@@ -332,10 +332,12 @@ class Designer:
                 pane.visible = show
 
     def _fail(self, exc: Exception) -> None:
-        field = getattr(exc, "field", None) or model.field_of_error(str(exc))
+        message = str(exc) if isinstance(exc, (ValueError, TypeError)) else (
+            f"unexpected {type(exc).__name__}: {exc}")
+        field = getattr(exc, "field", None) or model.field_of_error(message)
         if field in model.WINDOW_MODES:  # the window is set by one control at a time
             field = self.state.window
-        self._show_error(field, str(exc))
+        self._show_error(field, message)
 
     def refresh(self, **_: Any) -> None:
         """Recompute the design from the state and redraw every view.
@@ -348,7 +350,7 @@ class Designer:
             r = model.realize(self.state.settings())
             grid = model.plot_grid(r.filter)
             main = model.curves(r.filter, grid)
-        except (ValueError, TypeError) as exc:
+        except Exception as exc:  # any failure is shown; the page must never go blank
             self._fail(exc)
             return
         self.realized = r
@@ -362,7 +364,7 @@ class Designer:
             over = [model.curves(f, grid) for f in overlays]
             rows = [first, *model.summary_rows(overlays)]
             columns, ranking = model.runners_up(r)
-        except (ValueError, TypeError) as exc:
+        except Exception as exc:
             self._fail(exc)
             return
         self.overlays = overlays
@@ -456,8 +458,10 @@ class Designer:
         try:
             sig = self._signal()
             est = estimate(r.filter, sig, self.state.edges)
-        except (ValueError, TypeError) as exc:
-            pane.object, pane.visible = str(exc), True
+        except Exception as exc:  # shown in the tab, never raised into the page
+            pane.object = str(exc) if isinstance(exc, (ValueError, TypeError)) else (
+                f"unexpected {type(exc).__name__}: {exc}")
+            pane.visible = True
             return
         if pane.visible:
             pane.object, pane.visible = "", False
@@ -472,7 +476,8 @@ class Designer:
 
 @functools.lru_cache(maxsize=8)
 def _builtin(name: str, fs: float, order: int) -> Signal:
-    return builtin_signal(name, fs, order)
+    # 2 s of the source's signal, or fewer seconds at high rates (at most 200000 samples)
+    return builtin_signal(name, fs, order, duration=min(2.0, 200_000 / fs))
 
 
 def app(state: DesignerState | None = None) -> Any:

@@ -37,6 +37,8 @@ COMPARATORS: tuple[str, ...] = ("butterworth", "savgol", "fir")
 #: Fields of :class:`DesignSettings` a library error can be attributed to (in this order).
 FIELDS: tuple[str, ...] = ("kind", "order", "fs", "cutoff", "T", "N", "kappa", "mu", "q",
                            "xi", "rule", "edges", "reject")
+#: Longest window (sampling intervals) the designer realizes and draws.
+MAX_INTERVALS = 200_000
 #: Points of the logarithmic frequency grid of the plots.
 GRID_POINTS = 600
 
@@ -190,6 +192,24 @@ class Realized:
         return d.kappa, d.mu, d.q, 0.5
 
 
+def _check_size(s: DesignSettings) -> None:
+    """Refuse windows too long to draw, before realizing them (numbers checked later)."""
+    def finite(*values: Any) -> bool:
+        return all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in values)
+
+    if s.window == "N" and isinstance(s.N, int) and s.N > MAX_INTERVALS:
+        field_, count = "N", float(s.N)
+    elif s.window == "T" and finite(s.T, s.fs) and s.T * s.fs > MAX_INTERVALS:
+        field_, count = "T", s.T * s.fs
+    elif s.window == "cutoff" and finite(s.cutoff, s.fs) and s.fs / s.cutoff > MAX_INTERVALS:
+        field_, count = "cutoff", s.fs / s.cutoff
+    else:
+        return
+    raise SettingsError(field_, f"the designer draws windows of up to {MAX_INTERVALS} sampling "
+                        f"intervals; this one needs about {count:.3g} (design it with the "
+                        "library: jacobidiff.design, CausalJacobi, CentralJacobi)")
+
+
 @functools.lru_cache(maxsize=64)
 def realize(s: DesignSettings) -> Realized:
     """The filter described by ``s``; library errors pass through unchanged.
@@ -211,6 +231,7 @@ def realize(s: DesignSettings) -> Realized:
         raise SettingsError("edges", f"edges must be one of {', '.join(EDGE_MODES)}, "
                             f"got {s.edges!r}")
     xi = parse_xi(s.xi)
+    _check_size(s)
     if s.kind == "central" and s.rule == "midpoint":
         raise SettingsError("rule", "rule 'midpoint' is not available for central "
                             "differentiators (its taps sit between samples)")
