@@ -28,6 +28,8 @@ SCRIPTS: dict[str, tuple[bool, str]] = {
     "bench_export.py": (True, ""),
     # PyNumDiff's tuning is read from autodesign_peers_cache.json (--refresh re-runs it)
     "bench_autodesign_peers.py": (True, ""),
+    # headless Chromium + the designer; prints "skipped: ..." without Chromium or Panel
+    "bench_gui.py": (True, ""),
 }
 
 
