@@ -14,8 +14,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-#: Largest weight exponent ``kappa``, ``mu`` (domain ``(-1, MAX_EXPONENT]``).
+#: Largest weight exponent ``kappa``, ``mu`` (domain ``[MIN_EXPONENT, MAX_EXPONENT]``).
 MAX_EXPONENT = 1000.0
+#: Smallest weight exponent: ``-1 + 1e-6``. Closer to ``-1`` the weight's integral
+#: (about ``1 / (1 + kappa)``) defeats the Gauss–Jacobi rules of the realizations.
+MIN_EXPONENT = -0.999999
 #: Largest truncation order ``q`` of a Jacobi differentiator.
 MAX_Q = 50
 #: Largest derivative order of a differentiator.
@@ -125,8 +128,8 @@ def whole_intervals(name: str, seconds: float, fs: float, *, tol: float = 1e-9,
 
 
 def exponent(name: str, value: Any) -> float:
-    """A weight exponent (``kappa``, ``mu``) in ``(-1, MAX_EXPONENT]``, or raise."""
-    return real(name, value, low=-1.0, high=MAX_EXPONENT, low_open=True)
+    """A weight exponent (``kappa``, ``mu``) in ``[MIN_EXPONENT, MAX_EXPONENT]``, or raise."""
+    return real(name, value, low=MIN_EXPONENT, high=MAX_EXPONENT)
 
 
 def tap_limit(value: Any) -> int:

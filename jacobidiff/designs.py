@@ -188,8 +188,8 @@ class CausalJacobi(_JacobiBase):
     order : int
         Derivative order ``n``, ``0 <= n <= 20``.
     kappa, mu : float
-        Weight exponents in ``(-1, 1000]``. ``kappa`` weights the newest end of the
-        window, ``mu`` the oldest end.
+        Weight exponents in ``(-1, 1000]``, at least ``1e-6`` above ``-1`` (``kappa``
+        weights the newest end of the window, ``mu`` the oldest end).
     q : int
         Truncation order ``0 <= q <= 50`` of the Jacobi expansion; the estimator is exact
         on polynomials of degree ``n + q`` (``n + q + 1`` at the optimal ``xi``).

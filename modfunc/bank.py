@@ -231,7 +231,11 @@ class Bank:
 
     def _intervals(self, x2: NDArray[Any], fs: float, derivative: int, intervals: ArrayLike,
                    rule: str) -> NDArray[Any]:
-        iv = np.asarray(intervals, dtype=float)
+        try:
+            iv = np.asarray(intervals, dtype=float)
+        except (OverflowError, ValueError, TypeError) as exc:
+            raise TypeError(f"intervals must be an (m, 2) array of finite times in s: "
+                            f"{exc}") from None
         if iv.ndim != 2 or iv.shape[1] != 2:
             raise ValueError(f"intervals must have shape (m, 2) of [t_a, t_b] rows, got shape "
                              f"{iv.shape}")

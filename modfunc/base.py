@@ -103,7 +103,10 @@ def _times_power_of_t(values: NDArray[Any], T: float, power: float, what: str) -
         return np.asarray(values * T ** power)
     # huge values times a tiny scale or the reverse: combine in log space
     positive = finite & (mag > 0)
-    unit = np.where(positive, values / np.where(positive, mag, 1.0), values)
+    if np.iscomplexobj(values):
+        unit = np.exp(1j * np.angle(values))  # values / |values| could overflow
+    else:
+        unit = np.sign(values)
     log_mag = np.log(np.where(positive, mag, 1.0)) + log_scale
     return np.asarray(np.where(positive, unit * np.exp(np.where(positive, log_mag, 0.0)),
                                values))

@@ -141,7 +141,7 @@ def test_source_delays_follow_the_errata() -> None:
 
 
 def test_validation_messages_name_parameter_value_and_range() -> None:
-    with pytest.raises(ValueError, match=r"kappa must be in \(-1, 1000\], got -1.0"):
+    with pytest.raises(ValueError, match=r"kappa must be in \[-0.999999, 1000\], got -1.0"):
         CausalJacobi(order=1, kappa=-1.0, mu=0.0, q=1, T=0.1)
     with pytest.raises(ValueError, match=r"order must be an integer in \[0, 20\], got -1"):
         CausalJacobi(order=-1, kappa=1.0, mu=1.0, q=1, T=0.1)
