@@ -344,7 +344,8 @@ class Designer:
 
         Two batches of events: first the design's own curves and taps (what the user is
         looking at), then what needs its cutoff (table, cutoff marker, comparators tuned to
-        it, saved overlays, runners-up) and the shown tab.
+        it, saved overlays, runners-up) and the shown tab. In a served page the second is
+        computed on the next tick of the server's loop, after the first has been sent.
         """
         try:
             r = model.realize(self.state.settings())
@@ -357,6 +358,15 @@ class Designer:
         with pn.io.hold():
             self._show_error("", "")
             self._draw_design(r, main)
+        doc = pn.state.curdoc
+        if doc is not None and doc.session_context is not None:
+            doc.add_next_tick_callback(lambda: self._refresh_analysis(r, grid))
+        else:
+            self._refresh_analysis(r, grid)
+
+    def _refresh_analysis(self, r: model.Realized, grid: model.Grid) -> None:
+        if r is not self.realized:  # a newer design is already on its way
+            return
         try:
             first = model.design_row(r)
             overlays = [*model.comparators(r, first.cutoff_hz),
