@@ -152,8 +152,9 @@ def automatic_filters(data: MeasuredData, model: str = "mf-power", *,
       order the model uses (2 for ``"idim"``, else 1);
     * for each order, the central Jacobi differentiator :func:`jacobidiff.design` chooses
       at that cutoff (every parameter free, minimum predicted mean square error with the
-      signal and noise spectra of ``data.q`` estimated by
-      :func:`jacobidiff.spectra.estimate_spectra`, window fitting the record);
+      noise spectrum of ``data.q`` estimated by :func:`jacobidiff.spectra.estimate_spectra`
+      and the default band-limited signal model, window fitting the record); without a
+      signal model the window stays matched to the cutoff, so every order keeps the band;
     * the torque is smoothed by the position filter (the default of :class:`FilterSet`).
 
     Parameters
@@ -183,13 +184,13 @@ def automatic_filters(data: MeasuredData, model: str = "mf-power", *,
     top = 2 if model == "idim" else 1
     band = estimate_band(q, fs, top, axis=0).cutoff if cutoff is None else check.real(
         "cutoff", cutoff, low=0.0, high=fs / 2, low_open=True, high_open=True)
-    signal, noise = estimate_spectra(q, fs, band, axis=0)
+    _, noise = estimate_spectra(q, fs, band, axis=0)
     filters = []
     with warnings.catch_warnings():
         # a relaxed design is still the best available; its record says what was relaxed
         warnings.simplefilter("ignore", UserWarning)
         for n in range(top + 1):
-            filters.append(design(n, band, fs, "central", signal=signal, noise=noise,
+            filters.append(design(n, band, fs, "central", noise=noise,
                                   samples=q.shape[0]).filter)
     return FilterSet(*filters)
 
