@@ -26,6 +26,7 @@ SCRIPTS: dict[str, tuple[bool, str]] = {
     "bench_online.py": (True, ""),
     "bench_streaming.py": (True, ""),
     "bench_export.py": (True, ""),
+    "bench_autodesign_speed.py": (True, ""),
     # PyNumDiff's tuning is read from autodesign_peers_cache.json (--refresh re-runs it)
     "bench_autodesign_peers.py": (True, ""),
     # headless Chromium + the designer; prints "skipped: ..." without Chromium or Panel
