@@ -2,9 +2,10 @@
 
 Everything shown is computed by :mod:`jacobidiff.gui.model` and
 :mod:`jacobidiff.gui.signals` from :class:`~jacobidiff.gui.state.DesignerState`; the
-controls are generated from its parameters (``from_param``) and a single function of the
-state, :meth:`Designer.refresh`, bound with ``pn.bind(..., watch=True)``, pushes the new
-data into the Bokeh sources (named, so the browser test reads them:
+controls are generated from its parameters (``from_param``), and functions of the state
+bound with ``pn.bind(..., watch=True)`` (:meth:`Designer.refresh` for the design,
+:meth:`Designer.refresh_signal` for the time domain) push the new data into the Bokeh
+sources (named, so the browser test reads them:
 ``Bokeh.documents[0].get_model_by_name("magnitude")``). A value the library rejects shows
 its message next to its control and leaves the last good plots in place.
 
@@ -76,10 +77,14 @@ def _update(source: ColumnDataSource, data: dict[str, Any]) -> None:
 
 
 def _same(a: Any, b: Any) -> bool:
-    try:
-        return bool(np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True))
-    except (TypeError, ValueError):
-        return bool(list(a) == list(b))
+    """Equal columns (numbers with nan equal to nan, text, or lists of arrays)."""
+    if isinstance(a, np.ndarray) and isinstance(b, np.ndarray) and a.dtype.kind in "fciu" \
+            and b.dtype.kind in "fciu":
+        return bool(np.array_equal(a, b, equal_nan=True))
+    a, b = list(a), list(b)
+    return len(a) == len(b) and all(
+        np.array_equal(np.asarray(x), np.asarray(y)) if isinstance(x, np.ndarray)
+        or isinstance(y, np.ndarray) else bool(x == y) for x, y in zip(a, b, strict=True))
 
 
 def _columns(fields: Sequence[tuple[str, str]]) -> list[TableColumn]:
