@@ -51,7 +51,7 @@ EDGE_LAG_SAMPLES = 17
 #: Bins of the running median that estimates the noise inside the band (Welch models).
 _RUNNING_MEDIAN = 25
 #: Points of the fine grid on which a density's running integral is tabulated.
-_CUMULATIVE_POINTS = 32769
+_CUMULATIVE_POINTS = 8193
 
 
 @dataclass(frozen=True, eq=False)
