@@ -15,6 +15,7 @@ from jacobidiff import (
     CentralJacobi,
     Design,
     SavitzkyGolay,
+    cutoff,
     design,
     match_cutoff,
 )
@@ -45,13 +46,46 @@ def test_achieved_cutoff_within_one_window_step(kind: str, order: int, fs: float
     assert abs(here - target) <= (shorter - longer) / 2
 
 
+def _dft_cutoff(taps: np.ndarray, order: int, fs: float) -> float:
+    """-3 dB point of ``|sum_k h_k e^(-j w k Ts)| / w^n`` against its exact low-frequency
+    limit ``|sum_k h_k ((N/2 - k) Ts)^n| / n!``: a plain DFT sum and bisection, independent
+    of :func:`jacobidiff.cutoff`."""
+    from scipy.optimize import brentq
+
+    k = np.arange(taps.size)
+    ref = abs(np.sum(taps * ((taps.size // 2 - k) / fs) ** order)) / math.factorial(order)
+
+    def rel(f: float) -> float:
+        h = abs(np.sum(taps * np.exp(-2j * np.pi * f * k / fs)))
+        return float(h / (2 * np.pi * f) ** order / ref - 2 ** -0.5)
+
+    # from 1 Hz: the trapezoidal order-2 taps are not exact (sum h != 0), which makes the
+    # normalized amplitude dip and rise again below 0.2 Hz, far below any cutoff here
+    grid = np.arange(1.0, fs / 2, 0.05)
+    i = next(j for j, f in enumerate(grid) if rel(f) < 0)
+    return float(brentq(rel, grid[i - 1], grid[i], xtol=1e-12))
+
+
 def test_reference_points_of_the_source_at_100_hz() -> None:
-    # the source picked T = 0.16 / 0.24 / 0.28 s by eye for an 8 Hz Butterworth; the -3 dB
-    # definition picks windows of the same size (within 0.04 s)
+    # Source §4.1.1: central Jacobi, kappa = mu = 2, q = 2, at 100 Hz; "the cutoff frequency
+    # should be regulated at 8 Hz as the Butterworth filter ... after several plots, we
+    # choose the best T": T = 0.16 / 0.24 / 0.28 s for orders 0 / 1 / 2. Only T is
+    # published, not the cutoff those windows reach. Their -3 dB cutoffs (8.8, 6.5, 6.0 Hz,
+    # by a plain DFT sum) show the source read "8 Hz" off its plots to within +10 % / -25 %,
+    # so the source's T cannot be matched closer than that directly. What the published
+    # numbers do fix: the cutoff scales as 1 / T (SPEC §11), so the window with an 8 Hz
+    # cutoff is T_source * fc_source / 8 Hz, and design() must land on it to within one
+    # step of an even window at 100 Hz (0.02 s).
     for order, source_T in ((0, 0.16), (1, 0.24), (2, 0.28)):
+        source = CentralJacobi(order=order, kappa=2.0, mu=2.0, q=2, T=source_T).fir(
+            100.0, "trapezoidal")
+        fc_source = _dft_cutoff(source.taps, order, 100.0)
+        # order 2: cutoff() discounts the trapezoidal taps' low-moment defect (2e-4 here)
+        assert cutoff(source) == pytest.approx(fc_source, rel=1e-8 if order < 2 else 5e-4)
+        assert 0.74 * 8.0 <= fc_source <= 1.11 * 8.0
         dsg = design(order=order, cutoff=8.0, fs=100.0, kind="central", kappa=2.0, mu=2.0, q=2,
                      rule="trapezoidal")
-        assert abs(dsg.T - source_T) <= 0.081
+        assert abs(dsg.T - source_T * fc_source / 8.0) <= 0.02 + 1e-12
         assert dsg.relative_error == pytest.approx((dsg.cutoff - 8.0) / 8.0)
 
 
