@@ -3,10 +3,11 @@
 Run: ``python benchmarks/bench_montecarlo.py`` (writes the ``montecarlo`` section of
 RESULTS.md; ``--no-write`` only prints; ``--seeds N`` for another count). The study's
 noise-free 1R simulation (20 s at 1 kHz) is computed once in this process and sent to the
-workers once; each seed is one task (30 dB noise on q and tau, MF (2.10) and IDIM
-identifications). Timed: the trials only (clusters already started, the simulation
-cached); the seeds are split in blocks and the serial, 1-worker and 2-worker runs take
-turns block by block, so that a shared machine's changing load weighs on all three alike.
+workers once per block; each seed is one task (30 dB noise on q and tau, MF (2.10) and
+IDIM identifications). The seeds are split in blocks and the serial, 1-worker and
+2-worker runs take turns block by block, so that a shared machine's changing load weighs
+on all three alike. Timed: the trials only (each cluster is started before its block and
+closed after it, the simulation is cached).
 Checked: the samples of the three runs are bit-identical (and, for up to 50 seeds, equal to
 ``robid.montecarlo.run``). The load average is recorded because the machine may be shared.
 """
@@ -43,10 +44,11 @@ def main(argv: list[str] | None = None) -> None:
     load0 = os.getloadavg()
     times = {"serial": 0.0, "1 worker": 0.0, "2 workers": 0.0}
     parts: dict[str, list[np.ndarray]] = {k: [] for k in times}
-    with open_executor("serial") as ser, open_executor("local", n_workers=1) as one, \
-            open_executor("local", n_workers=2) as two:
-        for block in blocks:
-            for key, ex in (("serial", ser), ("1 worker", one), ("2 workers", two)):
+    # one cluster open at a time (two clients in one process race in distributed's client)
+    for block in blocks:
+        for key, scheduler, n in (("serial", "serial", None), ("1 worker", "local", 1),
+                                  ("2 workers", "local", 2)):
+            with open_executor(scheduler, n_workers=n) as ex:
                 t0 = time.perf_counter()
                 parts[key].append(run_trials(trials, block, ex))
                 times[key] += time.perf_counter() - t0
