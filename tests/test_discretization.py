@@ -176,3 +176,35 @@ def test_taps_agree_with_algdiff(n: int, kappa: float, mu: float, q: int, rule: 
     ours = d.fir(fs, rule=rule).taps
     assert ref.shape == ours.shape
     assert np.allclose(ours, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize(("cls", "params"), [
+    (CausalJacobi, {"order": 1, "kappa": 3.0, "mu": 0.5, "q": 1}),
+    (CentralJacobi, {"order": 1, "kappa": 3.0, "mu": 0.5, "q": 2}),
+    (CausalJacobi, {"order": 2, "kappa": 0.5, "mu": 4.0, "q": 2, "xi": 0.0}),
+], ids=["causal-k3-m0.5", "central-k3-m0.5", "causal-k0.5-m4-xi0"])
+def test_exact_rule_converges_to_the_continuous_kernel_for_asymmetric_weights(
+        cls: type, params: dict[str, float]) -> None:
+    # The exact rule is exact for any positive weight, so exactness cannot tell kappa from
+    # mu. Tied to the kernel instead: its taps approach the trapezoidal and product taps of
+    # the continuous kernel as 1/N, and its response approaches the continuous response.
+    # Building the fit weights with kappa and mu swapped leaves differences of order 1.
+    from jacobidiff.continuous import continuous_complex
+
+    def rel(a: np.ndarray, b: np.ndarray) -> float:
+        return float(np.linalg.norm(a - b) / np.linalg.norm(b))
+
+    diffs: dict[str, list[float]] = {"trapezoidal": [], "product": [], "response": []}
+    for n_int in (200, 2000):
+        d = cls(**params, N=n_int)
+        exact = d.fir(1000.0, "exact")
+        for rule in ("trapezoidal", "product"):
+            diffs[rule].append(rel(exact.taps, d.fir(1000.0, rule).taps))
+        f = np.linspace(0.1, 3.0, 30) * 1000.0 / n_int  # the pass band and the transition
+        diffs["response"].append(rel(exact.response(f), continuous_complex(d, f, fs=1000.0)))
+    for rule in ("trapezoidal", "product"):
+        small, large = diffs[rule]
+        assert small < 0.1
+        assert 8.0 < small / large < 12.5, f"{rule}: {small:.3e} -> {large:.3e} is not 1/N"
+    assert diffs["response"][0] < 0.02
+    assert diffs["response"][1] < diffs["response"][0] / 10
