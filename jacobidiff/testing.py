@@ -11,10 +11,15 @@ Use them to test your own taps the way this package tests its own::
                                     lag=f.lag_samples, degree=f.exactness_degree)
 
 Tolerance model: a moment condition computed in floating point carries a rounding error
-of about ``eps * ntaps`` relative to ``sum |h_k| + |target|`` (see
-:func:`jacobidiff.moments.moment_defects`), so the default ``tol=1e-9`` separates rounding
-(about 1e-14 for 1e5 taps) from a true defect of a non-exact discretization (typically
-1e-6 to 1e-2).
+of about ``eps * ntaps`` relative to ``sum |h_k| + |target|``, so the default ``tol=1e-9``
+separates rounding (about 1e-14 for 1e5 taps) from a true defect of a non-exact
+discretization (typically 1e-6 to 1e-2).
+
+Independence: the checkers do not use the package's own moment code
+(:mod:`jacobidiff.moments`). They build the Legendre polynomials and their derivatives from
+the textbook recurrences (Bonnet's ``(m+1) P_(m+1) = (2m+1) z P_m - m P_(m-1)`` and
+``P_(m+1)^(j) = P_(m-1)^(j) + (2m+1) P_m^(j-1)``) in extended precision (``longdouble``),
+and the targets from the chain rule ``d^n/dt^n P_m(z(t)) = (dz/dt)^n P_m^(n)(z)``.
 """
 
 from __future__ import annotations
@@ -25,11 +30,11 @@ from typing import Any
 
 import numpy as np
 from hypothesis import strategies as st
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
+from .bounds import error_bounds
 from .designs import CausalJacobi, CentralJacobi
 from .filters import FIRFilter
-from .moments import legendre_design, legendre_targets, moment_defects
 
 __all__ = [
     "assert_bounds_hold",
@@ -115,6 +120,50 @@ def chunkings(length: int, *, max_chunks: int = 8) -> st.SearchStrategy[list[int
     return st.lists(st.integers(0, length), max_size=max_chunks - 1).map(sorted)
 
 
+# --- independent moments -----------------------------------------------------------------
+def _legendre_derivatives(z: NDArray[np.longdouble], degree: int,
+                          derivative: int) -> NDArray[np.longdouble]:
+    """``P_m^(j)(z)`` for ``m = 0 .. degree`` (rows), ``j = derivative``, by recurrences."""
+    table = np.zeros((derivative + 1, degree + 1, z.size), dtype=np.longdouble)
+    table[0, 0] = 1
+    if degree >= 1:
+        table[0, 1] = z
+    for m in range(1, degree):
+        table[0, m + 1] = ((2 * m + 1) * z * table[0, m] - m * table[0, m - 1]) / (m + 1)
+    for j in range(1, derivative + 1):
+        if degree >= 1:
+            table[j, 1] = 1 if j == 1 else 0
+        for m in range(1, degree):
+            table[j, m + 1] = table[j, m - 1] + (2 * m + 1) * table[j - 1, m]
+    return np.asarray(table[derivative])
+
+
+def _window_z(ntaps: int) -> NDArray[np.longdouble]:
+    """Tap ``k`` at ``z = 2 k / (ntaps - 1) - 1`` (``z = -1``: the newest sample)."""
+    k = np.arange(ntaps, dtype=np.longdouble)
+    return np.asarray(2 * k / max(ntaps - 1, 1) - 1 if ntaps > 1 else k * 0)
+
+
+def _targets(order: int, degree: int, lag: float, ntaps: int,
+             fs: float) -> NDArray[np.longdouble]:
+    """``d^n/dt^n P_m(z(t))`` at the estimated instant, ``z(t) = 2 (t_0 - t) fs / K - 1``."""
+    span = max(ntaps - 1, 1)
+    zstar = np.array([2 * np.longdouble(lag) / span - 1], dtype=np.longdouble)
+    dz_dt = -2 * np.longdouble(fs) / span
+    return np.asarray(dz_dt ** order * _legendre_derivatives(zstar, degree, order)[:, 0])
+
+
+def _defects(taps: ArrayLike, fs: float, order: int, lag: float,
+             degree: int) -> NDArray[np.float64]:
+    """``|sum_k h_k P_m(z_k) - target_m| / (sum_k |h_k| + |target_m|)``, ``m = 0 .. degree``."""
+    h = np.asarray(taps, dtype=np.longdouble)
+    basis = _legendre_derivatives(_window_z(h.size), degree, 0)  # (degree + 1, ntaps)
+    target = _targets(order, degree, lag, h.size, fs)
+    got = basis @ h
+    scale = np.sum(np.abs(h)) + np.abs(target)
+    return np.asarray(np.abs(got - target) / np.where(scale > 0, scale, 1), dtype=np.float64)
+
+
 # --- checkers ----------------------------------------------------------------------------
 def assert_moment_conditions(taps: ArrayLike, *, fs: float, order: int, lag: float,
                              degree: int, tol: float = 1e-9) -> None:
@@ -136,7 +185,7 @@ def assert_moment_conditions(taps: ArrayLike, *, fs: float, order: int, lag: flo
     tol : float, default 1e-9
         Relative tolerance (see the module's tolerance model).
     """
-    defects = moment_defects(taps, fs, order, lag, degree)
+    defects = _defects(taps, fs, order, lag, degree)
     worst = int(np.argmax(defects))
     if defects[worst] > tol:
         raise AssertionError(
@@ -156,11 +205,11 @@ def assert_polynomial_exactness(taps: ArrayLike, *, fs: float, order: int, lag: 
     """
     h = np.asarray(taps, dtype=float)
     rng = np.random.default_rng(seed)
-    basis = legendre_design(h.size, degree)
-    target = legendre_targets(order, degree, [lag], h.size, fs)[0]
+    basis = _legendre_derivatives(_window_z(h.size), degree, 0).T  # (ntaps, degree + 1)
+    target = _targets(order, degree, lag, h.size, fs)
     for _ in range(trials):
         coef = rng.standard_normal(degree + 1)
-        values = basis @ coef
+        values = np.asarray(basis @ coef, dtype=np.float64)
         est, true = float(h @ values), float(target @ coef)
         scale = float(np.abs(h) @ np.abs(values)) + abs(true)
         if abs(est - true) > tol * scale:
@@ -206,7 +255,7 @@ def assert_bounds_hold(fir: FIRFilter, *, delta: float, M: float, seed: int = 0,
     ``|x^(d+1)| = M`` plus uniform noise in ``[-delta, delta]``; the error of each trial
     must not exceed ``bounded_noise(delta) + truncation(M)`` (plus rounding).
     """
-    bounds = fir.error_bounds()
+    bounds = error_bounds(fir)
     d = bounds.exactness_degree
     if d < fir.order:
         raise AssertionError(f"the taps are exact only to degree {d} < order {fir.order}: "

@@ -68,3 +68,29 @@ def test_checkers_reject_wrong_taps() -> None:
     with pytest.raises(AssertionError, match="exceeds the bound"):
         assert_bounds_hold(FIRFilter(broken.taps, fs=100.0, order=1, delay=good.delay,
                                      exactness_degree=3), delta=1e-6, M=1e-6)
+
+
+def test_checkers_do_not_use_the_package_moment_code() -> None:
+    import ast
+    import inspect
+
+    import jacobidiff.testing as testing
+
+    tree = ast.parse(inspect.getsource(testing))
+    imported = {node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom)}
+    imported |= {a.name for node in ast.walk(tree) if isinstance(node, ast.Import)
+                 for a in node.names}
+    assert not {m for m in imported if m and m.endswith("moments")}
+    assert "numpy.polynomial" not in imported
+
+
+@settings(max_examples=20, deadline=None)
+@given(realized_filters(rules=("exact", "trapezoidal", "product"), max_intervals=300))
+def test_independent_defects_agree_with_the_package_moments(f: FIRFilter) -> None:
+    from jacobidiff.moments import moment_defects
+    from jacobidiff.testing import _defects
+
+    degree = max(f.exactness_degree or 0, 0) + 1
+    mine = _defects(f.taps, f.fs, f.order, f.lag_samples, degree)
+    theirs = moment_defects(f.taps, f.fs, f.order, f.lag_samples, degree)
+    np.testing.assert_allclose(mine, theirs, rtol=1e-6, atol=1e-13)
