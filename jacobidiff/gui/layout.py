@@ -149,6 +149,7 @@ class Designer:
         self.signal_status = pn.pane.Markdown("", css_classes=["jd-signal-status"])
         self.realized: model.Realized | None = None
         self._stale: set[int] = set()
+        self.widgets: dict[str, Any] = {}
         self.overlays: list[Filter] = []
         self.plots = self._frequency_plots()
         self.time_plots = self._time_plots()
@@ -158,6 +159,9 @@ class Designer:
         bind(self.refresh_signal, **{p: self.state.param[p] for p in SIGNAL_PARAMETERS},
              watch=True)
         bind(self.refresh_tab, self.tabs.param.active, watch=True)
+        bind(self.enable, self.state.param.automatic, self.state.param.window,
+             self.state.param.kind, watch=True)
+        self.enable(self.state.automatic, self.state.window, self.state.kind)
         self.refresh()
 
     # --- construction --------------------------------------------------------------------
@@ -224,7 +228,18 @@ class Designer:
         factory = kwargs.pop("widget")
         w = factory.from_param(self.state.param[name], name=LABELS.get(name, name),
                                css_classes=[f"jd-{name}"], **kwargs)
+        self.widgets[name] = w
         return pn.Column(w, self.errors[name], margin=0)
+
+    def enable(self, automatic: bool, window: str, kind: str) -> None:
+        """Grey out the fields that the current choices ignore (a view of the state)."""
+        ignored = {m for m in model.WINDOW_MODES if m != window}
+        if automatic:
+            ignored |= {"kappa", "mu", "q", "xi"}
+        if kind == "central":
+            ignored.add("xi")
+        for name in ("cutoff", "T", "N", "kappa", "mu", "q", "xi"):
+            self.widgets[name].disabled = name in ignored
 
     def _layout(self) -> Any:
         st = self.state
