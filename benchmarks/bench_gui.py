@@ -4,9 +4,10 @@
 browser test's driver (tests/gui_browser.py): kappa is changed through its Bokeh model and
 the page measures (``performance.now()``) the time until the plots' data sources have
 changed and been painted (two animation frames), and until the table has. The baseline
-is a bare Panel page whose one number field redraws one 600-point line (the framework's own
-round trip on this machine). Medians over the runs; the machine's load average is recorded
-because the numbers are wall times of a browser and a server sharing the cores.
+is a bare Panel page whose one number field redraws one, or five, 600-point lines (the
+framework's own round trip on this machine). Medians over the runs; the machine's load
+average is recorded because the numbers are wall times of a browser and a server sharing
+the cores.
 """
 
 from __future__ import annotations
@@ -41,8 +42,9 @@ CASES = (
 
 
 @contextmanager
-def served_baseline() -> Iterator[str]:
-    """A bare Panel page: one number field redraws one 600-point line."""
+def served_baseline(plots: int) -> Iterator[str]:
+    """A bare Panel page: one number field redraws ``plots`` 600-point lines (one source
+    each, the first named ``magnitude``)."""
     import numpy as np
     import panel as pn
     from bokeh.models import ColumnDataSource
@@ -50,16 +52,24 @@ def served_baseline() -> Iterator[str]:
 
     def make() -> object:
         f = np.geomspace(0.05, 50, 600)
-        src = ColumnDataSource({"f": f, "y": np.zeros(600)}, name="magnitude")
-        fig = figure(height=260, x_axis_type="log")
-        fig.line("f", "y", source=src)
+        sources = [ColumnDataSource({"f": f, "y": np.zeros(600)},
+                                    name="magnitude" if i == 0 else f"line-{i}")
+                   for i in range(plots)]
+        figs = []
+        for src in sources:
+            fig = figure(height=220, x_axis_type="log", sizing_mode="stretch_width")
+            fig.line("f", "y", source=src)
+            figs.append(fig)
         field = pn.widgets.FloatInput(value=2.0, css_classes=["jd-kappa"])
 
         def redraw(value: float) -> None:
-            src.data = {"f": f, "y": np.full(600, value)}
+            with pn.io.hold():
+                for i, src in enumerate(sources):
+                    src.data = {"f": f, "y": np.full(600, value + i)}
 
         pn.bind(redraw, field, watch=True)
-        return pn.Column(field, fig)
+        return pn.Row(field, pn.Column(*figs, sizing_mode="stretch_width"),
+                      sizing_mode="stretch_width")
 
     port = free_port()
     server = pn.serve({"baseline": make}, port=port, address="127.0.0.1", threaded=True,
@@ -84,10 +94,13 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         b = Browser(Path(tmp))
         try:
-            with served_baseline() as url:
-                b.open(url)
-                base = [t[0] for t in kappa_changes(b, ("magnitude",))]
-            rows.append(("bare Panel page (600-point line)", statistics.median(base), None))
+            for plots in (1, 5):
+                with served_baseline(plots) as url:
+                    b.open(url)
+                    watch = ("magnitude", *(f"line-{i}" for i in range(1, plots)))
+                    base = [max(t) for t in kappa_changes(b, watch)]
+                rows.append((f"bare Panel page, {plots} plot(s) of 600 points",
+                             statistics.median(base), None))
             with served_designer() as url:
                 for name, query in CASES:
                     b.open(url + query)
