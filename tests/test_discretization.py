@@ -208,3 +208,40 @@ def test_exact_rule_converges_to_the_continuous_kernel_for_asymmetric_weights(
         assert 8.0 < small / large < 12.5, f"{rule}: {small:.3e} -> {large:.3e} is not 1/N"
     assert diffs["response"][0] < 0.02
     assert diffs["response"][1] < diffs["response"][0] / 10
+
+
+def _mp_monomial_defects(taps: np.ndarray, fs: float, order: int, lag: float,
+                         degree: int) -> list[float]:
+    """``|sum_k h_k s_k^m - n! [m == n]| / (sum_k |h_k s_k^m| + n! [m == n])`` in 50 digits.
+
+    ``s_k = (lag - k) Ts`` is the time of sample ``k`` relative to the estimated instant: the
+    moment conditions written with plain monomials, independent of the Legendre code.
+    """
+    with mp.workdps(50):
+        h = [mp.mpf(float(v)) for v in taps]
+        s = [(mp.mpf(lag) - k) / mp.mpf(fs) for k in range(len(h))]
+        out = []
+        for m in range(degree + 1):
+            target = mp.factorial(order) if m == order else mp.mpf(0)
+            terms = [hk * sk ** m for hk, sk in zip(h, s, strict=True)]
+            total = mp.fsum(terms)
+            scale = mp.fsum(abs(t) for t in terms) + abs(target)
+            out.append(float(abs(total - target) / scale))
+        return out
+
+
+@settings(max_examples=15, deadline=None)
+@given(order=st.integers(0, 3), kappa=st.floats(-0.5, 8.0), mu=st.floats(-0.5, 8.0),
+       q=st.integers(0, 5), central=st.booleans(), extra=st.integers(0, 60))
+def test_exact_rule_exactness_degree_checked_in_extended_precision(
+        order: int, kappa: float, mu: float, q: int, central: bool, extra: int) -> None:
+    if central:
+        d: CausalJacobi | CentralJacobi = CentralJacobi(
+            order=order, kappa=kappa, mu=mu, q=q, N=2 * ((order + q + 3) // 2 + extra))
+    else:
+        d = CausalJacobi(order=order, kappa=kappa, mu=mu, q=q, N=order + q + 2 + extra)
+    f = d.fir(100.0, rule="exact")
+    declared = f.exactness_degree
+    assert declared is not None and declared == d.exactness_degree
+    defects = _mp_monomial_defects(f.taps, f.fs, f.order, f.lag_samples, declared)
+    assert max(defects) <= 1e-9, defects
