@@ -65,3 +65,40 @@ def test_bank_exact_rule_sliding_and_intervals_agree() -> None:
         for r, (a, _b) in enumerate(iv2):
             i0 = round(a * fs)
             assert got[r, j] == pytest.approx(w @ x[i0:i0 + 21], rel=1e-12, abs=1e-14)
+
+
+def test_bank_exact_rule_equals_direct_quadrature_of_the_continuous_functions() -> None:
+    # independent of the package's closed forms and moment correction: g^(k) by sympy,
+    # integrated against a polynomial signal by adaptive quadrature (scipy.integrate.quad)
+    import sympy as sp
+    from scipy.integrate import quad
+
+    fs, T = 100.0, 0.1
+    t = sp.symbols("t", real=True)
+    u = t / T
+    shapes = [sp.sin(sp.pi * u) ** 10, (-1) ** 13 * u ** 12 * (1 - u) ** 13]
+    bank = Bank([SMF(10, T), NormalizedJMF(12, 1, T)])
+    coef = np.array([0.3, -1.2, 0.8, 2.0, -0.5, 0.25])  # degree 5 <= EXACT_DEGREE
+
+    def x(tt: float) -> float:
+        return float(np.polynomial.polynomial.polyval(tt, coef))
+
+    samples = np.polynomial.polynomial.polyval(np.arange(300) / fs, coef)
+    for k in (0, 1, 2):
+        derivs = [sp.lambdify(t, sp.diff(g, t, k), "math") for g in shapes]
+        sliding = bank.integrals(samples, fs, k, rule="exact")
+        intervals = np.array([[0.0, 0.1], [0.17, 0.27], [0.5, 0.7], [1.0, 1.3]])
+        by_interval = bank.integrals(samples, fs, k, intervals=intervals, rule="exact")
+        for j, dg in enumerate(derivs):
+            for start in (0, 17, 150):
+                ta = start / fs
+                want = quad(lambda tt, dg=dg, ta=ta: dg(tt - ta) * x(tt), ta, ta + T,
+                            epsabs=1e-13, epsrel=1e-10, limit=200)[0]
+                assert sliding[start, j] == pytest.approx(want, rel=1e-9, abs=1e-12)
+            for r, (ta, tb) in enumerate(intervals):
+                width = tb - ta
+                # the bank rescales each function to the interval: g_width(t) = phi(t/width)
+                scaled = sp.lambdify(t, sp.diff(shapes[j].subs(t, t * T / width), t, k), "math")
+                want = quad(lambda tt, g=scaled, ta=ta: g(tt - ta) * x(tt), ta, tb,
+                            epsabs=1e-13, epsrel=1e-10, limit=200)[0]
+                assert by_interval[r, j] == pytest.approx(want, rel=1e-9, abs=1e-12)
