@@ -30,7 +30,20 @@ numpydoc_class_members_toctree = False
 autosummary_generate = False
 autodoc_typehints = "none"
 autodoc_member_order = "bysource"
-html_theme = "alabaster"
-html_static_path: list[str] = []
+# the theme of numpy, scipy and xarray: a wide content column, so code blocks are not cut
+html_theme = "pydata_sphinx_theme"
+html_theme_options = {
+    "navigation_with_keys": False,
+    "navbar_align": "left",
+    "header_links_before_dropdown": 3,
+    "show_toc_level": 2,
+    "secondary_sidebar_items": ["page-toc"],
+    "footer_start": ["copyright"],
+    "footer_end": [],
+}
+html_sidebars: dict[str, list[str]] = {"**": []}  # the guide is flat: no section navigation
+html_title = "jacobidiff"
+html_static_path = ["_static"]
+html_css_files = ["wide.css"]
 nitpicky = False
 suppress_warnings = ["myst.header"]
