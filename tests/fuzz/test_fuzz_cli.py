@@ -134,7 +134,7 @@ BASES: dict[tuple[str, str], list[str]] = {
 }
 
 #: Examples per command (the study runners and demo are slower per call).
-BUDGETS = {"demo": 2, "pareto": 4, "export": 4, "simulate": 5, "gui": 3}
+BUDGETS = {"demo": 3, "pareto": 8, "export": 8, "simulate": 8, "gui": 6}
 
 
 def _argv(draw: Any, prog: str, name: str, sub: argparse.ArgumentParser, files: list[Path],
@@ -142,11 +142,12 @@ def _argv(draw: Any, prog: str, name: str, sub: argparse.ArgumentParser, files: 
     csv = next(str(f) for f in files if f.name == "valid.csv")
     base = [a.replace("{csv}", csv).replace("{out}", str(out))
             for a in BASES.get((prog, name), [])]
-    if name in PARSE_ONLY:
-        base = [draw(st.sampled_from(["--help", "--no-such-option", ""]))]
+    if name in PARSE_ONLY:  # every argv fails or asks for help: nothing is served
+        return [name, draw(st.sampled_from(["--help", "--no-such-option", "", "--port=abc",
+                                            "--port=0", "--port=99999", "--port=-1"]))]
     argv = list(base)
     options = _options(sub)
-    if options and name not in PARSE_ONLY:
+    if options:
         for _ in range(draw(st.integers(0, 4))):
             action = draw(st.sampled_from(options))
             opt = draw(st.sampled_from(action.option_strings))
@@ -192,7 +193,7 @@ def test_cli_commands_exit_0_or_2_with_one_line(prog: str, name: str) -> None:
     main, build = MAINS[prog]
     sub = _subcommands(build())[name]
 
-    @settings(max_examples=budget(BUDGETS.get(name, 6)), deadline=None,
+    @settings(max_examples=budget(BUDGETS.get(name, 15)), deadline=None,
               suppress_health_check=[HealthCheck.too_slow])
     @given(data=st.data(), seed=st.integers(0, 2**32 - 1))
     def run(data: st.DataObject, seed: int) -> None:
