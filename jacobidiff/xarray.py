@@ -105,10 +105,10 @@ def sampling_rate(obj: xr.DataArray | xr.Dataset, dim: Hashable = "time") -> flo
     100.0
     """
     coord = _time_coordinate(obj, dim)
-    s = _seconds(coord)
-    if s.size < 2:
+    if coord.size < 2:  # before _seconds, which subtracts the first value
         raise ValueError(f"coordinate {dim!r} needs at least 2 values to give a sampling "
-                         f"rate, got {s.size}")
+                         f"rate, got {coord.size}")
+    s = _seconds(coord)
     mean_step = (s[-1] - s[0]) / (s.size - 1)
     steps = np.diff(s)
     worst = int(np.argmax(np.abs(steps - mean_step)))
