@@ -13,10 +13,19 @@ The call chains the parts of the automatic design:
 4. the filter applied with ``edges="shrink"``: the boundary samples are estimated by the
    shorter nested design the automatic design chose (``FIRFilter.with_edges``), so every
    sample has an estimate.
+
+A dask array (or any array type registered with
+:func:`jacobidiff._extensions.register_array_adapter`) is differentiated lazily: steps 1 and
+2 read only an excerpt of the record into memory (its first :data:`EXCERPT_SAMPLES` samples
+along time, every channel), step 3 designs for the whole record length, and step 4 is the
+chunked :meth:`~jacobidiff.FIRFilter.apply` of the array itself, so the result is a dask
+array and nothing else of the record is read until it is computed.
 """
 
 from __future__ import annotations
 
+import math
+import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal
@@ -25,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validation as check
+from ._extensions import array_adapter
 from .bandwidth import MAX_ORDER, MIN_SAMPLES, Band, estimate_band
 
 if TYPE_CHECKING:
@@ -32,6 +42,11 @@ if TYPE_CHECKING:
     from .tuning import Design
 
 KINDS: tuple[str, ...] = ("central", "causal")
+#: Most samples along time of the excerpt of a dask record that the band and the spectra
+#: are estimated from (2**18: 2 MB a channel; the Welch segments are at most 8192 long, so
+#: the excerpt averages at least 63 of them). A record this short or shorter is used whole,
+#: and then gives exactly the numbers of the in-memory record.
+EXCERPT_SAMPLES = 2 ** 18
 
 
 @dataclass(frozen=True, eq=False)
@@ -40,13 +55,14 @@ class Derivative:
 
     Attributes
     ----------
-    y : ndarray
+    y : ndarray or dask.array.Array
         The estimates, same shape as the input; ``y[..., i]`` estimates ``x^(order)`` at
-        ``t[i]`` (every sample, the edges included).
-    t : ndarray
+        ``t[i]`` (every sample, the edges included). A (lazy) dask array for a dask input.
+    t : ndarray or dask.array.Array
         Instants (s) that ``y`` estimates along the time axis, with the first input sample
         at ``t = 0``: ``i / fs - delay`` (``delay = 0`` for central filters). For a causal
-        filter the first ``delay * fs`` estimates precede the record (extrapolations).
+        filter the first ``delay * fs`` estimates precede the record (extrapolations). A
+        lazy dask array, chunked like ``y`` along time, for a dask input.
     design : Design
         The automatic design (filter, parameters, predicted error, runners-up).
     filter : FIRFilter
@@ -63,8 +79,8 @@ class Derivative:
         Time axis of :attr:`y` (non-negative).
     """
 
-    y: NDArray[np.float64]
-    t: NDArray[np.float64]
+    y: Any
+    t: Any
     design: Design
     filter: FIRFilter
     cutoff: float
@@ -87,9 +103,10 @@ def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | No
 
     Parameters
     ----------
-    x : array_like
+    x : array_like or dask.array.Array
         Real samples at rate ``fs`` (units), at least 8 along ``axis``; any number of
-        dimensions (every channel gets the same filter).
+        dimensions (every channel gets the same filter). A dask array is differentiated
+        lazily (see Notes).
     fs : float
         Sampling rate in Hz.
     order : int, default 1
@@ -123,8 +140,22 @@ def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | No
     ValueError
         For a record shorter than 8 samples, non-finite samples, an order outside 0..4, a
         cutoff outside ``(0, fs/2)`` or an unknown kind (the message names the parameter).
+        For a dask record, non-finite samples are found only where they are read: in the
+        excerpt (at the call) or, elsewhere, when the result is computed.
     TypeError
         For complex or non-numeric data.
+
+    Notes
+    -----
+    A dask record (of ``n`` samples along ``axis``) is not read into memory. Only its shape
+    and dtype are checked at the call; the band and the signal and noise models are
+    estimated from its first ``min(n, EXCERPT_SAMPLES)`` samples along ``axis`` (every
+    channel; :data:`EXCERPT_SAMPLES` is ``2**18``), which is computed; the design is made
+    for ``samples=n``; ``.y`` is the lazy chunked ``filter.apply(x, axis,
+    edges="shrink")`` (:mod:`jacobidiff.chunked`) and ``.t`` a lazy ``dask.array.arange``.
+    A record no longer than the excerpt gives the in-memory numbers (to rounding). For a
+    longer record, pass ``cutoff`` and ``noise`` when the start is not representative of
+    the whole (a record that starts at rest, for instance).
 
     Examples
     --------
@@ -149,11 +180,15 @@ def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | No
                             high_open=True)
     if max_delay is not None:
         max_delay = check.real("max_delay", max_delay, low=0.0)
-    arr = check.signal("x", x, axis=axis, min_length=MIN_SAMPLES)
+    lazy = array_adapter(x) is not None
+    if lazy:
+        arr, n = _excerpt(x, axis)
+    else:
+        arr = check.signal("x", x, axis=axis, min_length=MIN_SAMPLES)
+        n = arr.shape[axis % arr.ndim]
     if np.iscomplexobj(arr):
         raise TypeError("x must be real, got a complex array")
     axis = axis % arr.ndim
-    n = arr.shape[axis]
     noise_model = as_spectrum(noise, "noise")
     band = None
     if cutoff is None:
@@ -164,7 +199,47 @@ def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | No
                     noise=estimated_noise if noise_model is None else noise_model,
                     samples=n, max_delay=max_delay, reject=reject)
     filt = chosen.filter_with_edges
-    y = filt.apply(arr, axis=axis, edges="shrink")
-    t = np.arange(n) / fs - filt.delay
-    return Derivative(y=np.asarray(y), t=t, design=chosen, filter=filt, cutoff=cutoff,
+    if lazy:
+        import dask.array as da
+
+        y = filt.apply(x, axis=axis, edges="shrink")
+        t = da.arange(n, chunks=(y.chunks[axis],)) / fs - filt.delay
+    else:
+        y = np.asarray(filt.apply(arr, axis=axis, edges="shrink"))
+        t = np.arange(n) / fs - filt.delay
+    return Derivative(y=y, t=t, design=chosen, filter=filt, cutoff=cutoff,
                       band=band, order=order, fs=fs, axis=axis)
+
+
+def _excerpt(x: Any, axis: Any) -> tuple[NDArray[np.float64], int]:
+    """The first ``EXCERPT_SAMPLES`` samples of a lazy record along ``axis``, in memory, and
+    the record's length along ``axis``.
+
+    The shape and dtype of the whole record are checked first (cheap: no sample is read),
+    so a wrong axis, a non-numeric or complex dtype or a too short record is reported before
+    anything is computed.
+    """
+    dtype = np.dtype(x.dtype)
+    if dtype.kind not in "biufc":
+        raise TypeError(f"x must be an array of real numbers, got dtype {dtype}")
+    if dtype.kind == "c":
+        raise TypeError("x must be real, got a complex array")
+    ndim = len(x.shape)
+    if ndim == 0:
+        raise ValueError("x must have at least one dimension, got a scalar")
+    if isinstance(axis, bool) or not isinstance(axis, numbers.Integral):
+        raise TypeError(f"axis must be an integer, got {axis!r}")
+    if not -ndim <= int(axis) < ndim:
+        raise ValueError(f"axis must be in [{-ndim}, {ndim - 1}] for a {ndim}-D x, got {axis}")
+    axis = int(axis) % ndim
+    length = x.shape[axis]
+    if not isinstance(length, numbers.Integral) and math.isnan(length):
+        raise ValueError(f"x has an unknown length along the time axis {axis}; call "
+                         "x.compute_chunk_sizes() first")
+    n = int(length)
+    if n < MIN_SAMPLES:
+        raise ValueError(f"x needs at least {MIN_SAMPLES} samples along axis {axis}, got {n}")
+    keep: list[slice] = [slice(None)] * ndim
+    keep[axis] = slice(0, min(n, EXCERPT_SAMPLES))
+    excerpt = np.asarray(x[tuple(keep)].compute())
+    return check.signal("x", excerpt, axis=axis, min_length=MIN_SAMPLES), n
