@@ -220,6 +220,20 @@ def test_differentiate_on_a_dask_backed_array_gives_the_in_memory_values() -> No
     assert got.attrs == want.attrs
 
 
+def test_differentiate_of_a_dask_backed_array_stays_lazy_with_the_band_estimated() -> None:
+    pytest.importorskip("dask", reason="dask is an optional extra ([dask])")
+    from jacobidiff.chunked import is_dask_array
+
+    x = _record(600)
+    lazy = x.chunk({"time": 130, "channel": 1})
+    got = lazy.jd.differentiate(dim="time", order=1, kind="causal")
+    assert is_dask_array(got.data)
+    want = x.jd.differentiate(dim="time", order=1, kind="causal")
+    assert got.attrs == want.attrs and got.attrs["jd_delay_s"] > 0
+    np.testing.assert_array_equal(got.time, want.time)
+    xr.testing.assert_allclose(got.compute(), want, rtol=1e-12, atol=1e-12)
+
+
 def test_errors_name_the_problem() -> None:
     x = _record(100)
     with pytest.raises(ValueError, match="dim 'tme' is not a dimension"):
