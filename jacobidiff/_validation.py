@@ -208,3 +208,11 @@ def within_gain(name: str, x: NDArray[Any], gain: float) -> None:
 def gain_limit(gain: float) -> float:
     """Largest ``|sample|`` accepted by :func:`within_gain` for a filter of ``gain``."""
     return FLOAT_MAX / gain if gain > 0 else FLOAT_MAX
+
+
+def bounded(name: str, x: NDArray[Any], limit: float) -> None:
+    """Raise unless ``max|x| <= limit`` (e.g. ``1e150`` where squares are summed)."""
+    peak = float(np.max(np.abs(x), initial=0.0))
+    if peak > limit:
+        raise ValueError(f"{name} reaches {peak:.3g}; values up to {limit:.3g} are supported "
+                         f"here (their squares are summed): rescale {name}")

@@ -312,7 +312,11 @@ def solve(W: ArrayLike, Y: ArrayLike, parameter_names: Sequence[str], method: st
         raise ValueError(f"units has {len(units)} entries, expected {len(names)}")
     if not (np.all(np.isfinite(Wa)) and np.all(np.isfinite(Ya))):
         raise ValueError("W and Y must be finite (trim NaN edge samples before solving)")
+    check.bounded("W", Wa, 1e150)  # squares and products of W stay finite
+    check.bounded("Y", Ya, 1e150)
     r, c = Wa.shape
+    if c == 0:
+        raise ValueError("W has no columns: there is no parameter to identify")
     if r <= c:
         raise ValueError(f"need more equations than parameters: W has {r} rows and {c} "
                          "columns")

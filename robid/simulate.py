@@ -175,6 +175,8 @@ def add_noise(x: ArrayLike, snr_db: float, *, kind: str = "amplitude",
     check.choice("distribution", distribution, NOISE_DISTRIBUTIONS)
     level = check.real("snr_db", snr_db)
     xa = check.signal("x", x, axis=axis)
+    # |x| <= 1e150: the power SNR sums x^2, which must stay finite
+    check.bounded("x", xa, 1e150)
     rng = np.random.default_rng(seed)
     w = (rng.standard_normal(xa.shape) if distribution == "gaussian"
          else rng.uniform(-1.0, 1.0, xa.shape))
