@@ -40,7 +40,7 @@ def real(name: str, value: Any, *, low: float | None = None, high: float | None 
     try:
         v = float(value)
     except OverflowError:  # an int beyond the float range
-        raise ValueError(f"{name} must be finite, got an integer of {len(str(abs(int(value))))} "
+        raise ValueError(f"{name} must be finite, got an integer of {len(str(abs(value)))} "
                          "digits") from None
     if not math.isfinite(v):
         raise ValueError(f"{name} must be finite, got {v!r}")
