@@ -3,8 +3,8 @@
 A stream keeps the last ``ntaps`` samples in a ring buffer stored twice (slot ``s`` and
 slot ``s + ntaps`` hold the same sample, SPEC §12), so the current window is always one
 contiguous slice: one output costs one slice and one ``np.dot``, without copies. Pushing a
-Python scalar takes that path directly; a chunk of a few samples is computed from its
-sliding windows, a long chunk by the batched convolution of ``FIRFilter.apply``. However a
+Python scalar or a chunk of a few samples takes that path; a longer chunk goes through the
+batched convolution of ``FIRFilter.apply``. However a
 signal is cut, the concatenated outputs equal ``FIRFilter.apply`` of the whole signal (to
 rounding).
 """
@@ -22,10 +22,6 @@ from ._convolution import valid_convolve
 
 if TYPE_CHECKING:
     from .filters import FIRFilter
-
-#: Chunks with at most this many samples x taps are computed from their sliding windows;
-#: longer ones by the batched convolution (FFT overlap-add above 96 taps).
-_DIRECT_MAX_WORK = 32_768
 
 #: Chunks of at most this many samples go through the ring buffer sample by sample.
 _LOOP_MAX_SAMPLES = 8
@@ -319,11 +315,8 @@ class FIRStream:
         else:
             history = ring[..., self._pos + 1:self._pos + n]  # last K samples, oldest first
             joined = np.concatenate([history, arr], axis=-1)
-            if arr.size * n <= _DIRECT_MAX_WORK:
-                windows = np.lib.stride_tricks.sliding_window_view(joined, n, axis=-1)
-                c = np.asarray(windows @ self._rtaps, dtype=out_dtype)
-            else:
-                c = np.asarray(valid_convolve(joined, fir.taps, -1), dtype=out_dtype)
+            # the batch path's own convolution, so a chunk rounds as FIRFilter.apply does
+            c = np.asarray(valid_convolve(joined, fir.taps, -1), dtype=out_dtype)
             self._store(arr)
         # causal outputs c[j], j = n0 .. n0 + m - 1, are complete once j >= K
         incomplete = min(m, max(0, k - n0))
