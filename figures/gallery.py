@@ -24,6 +24,10 @@ GENERATORS: dict[str, tuple[str, str]] = {
                       "online identification and control (source §3.4, chapter 5, §1.4, §2.3.3)"),
     "robid_": ("python figures/robid_tables.py", "offline identification tables 4.2/4.3"),
     "emps_": ("python figures/emps_validation.py", "EMPS cross test and re-simulation"),
+    "closed_loop": ("python figures/closed_loop.py",
+                    "PD loop: python-control model vs the compiled C differentiator"),
+    "pareto": ("python figures/pareto.py",
+               "non-dominated Jacobi designs at one cutoff (noise gain, delay, attenuation)"),
 }
 
 

@@ -30,6 +30,8 @@ def commands(quick: bool, out: Path) -> list[list[str]]:
         [py, str(HERE / "robid_tables.py"), *q, "--out", str(out)],
         [py, str(HERE / "robid_online.py"), *q, "--out", str(out)],
         [py, str(HERE / "pareto.py"), *q, "--out", str(out)],
+        [py, str(HERE / "closed_loop.py"), "--out", str(out)],
+        *([] if quick else [[py, str(HERE / "quantization_table.py")]]),
         [py, str(HERE / "emps_validation.py"), "--out", str(out)],
         *([] if quick else [[py, str(HERE / "emps_comparison.py")],
                             [py, str(HERE / "gallery.py")]]),
