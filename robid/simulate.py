@@ -33,6 +33,8 @@ if TYPE_CHECKING:
 
 Array = NDArray[np.float64]
 SNR_KINDS: tuple[str, ...] = ("amplitude", "power")
+#: Largest number of RK4 steps of one simulation (checked before anything is allocated).
+MAX_RK4_STEPS = 10**7
 NOISE_DISTRIBUTIONS: tuple[str, ...] = ("gaussian", "uniform")
 
 
@@ -218,6 +220,12 @@ def simulate(robot: RobotModel, X: ArrayLike, trajectory: Trajectory, fs: float 
     initial_error : array_like, optional
         ``q(0) - q_r(0)`` in rad.
 
+    Raises
+    ------
+    ValueError
+        When the run needs more than ``MAX_RK4_STEPS`` (``10**7``) integration steps, or
+        for parameters outside their stated ranges.
+
     Returns
     -------
     SimulationData
@@ -258,6 +266,10 @@ def simulate(robot: RobotModel, X: ArrayLike, trajectory: Trajectory, fs: float 
 
     # reference at every RK4 stage instant, evaluated once (vectorized)
     n_steps = (n - 1) * ratio * nsub
+    if n_steps > MAX_RK4_STEPS:
+        raise ValueError(f"the simulation needs {n_steps} RK4 steps ((n_samples - 1) x "
+                         f"control_rate/fs x substeps = {n - 1} x {ratio} x {nsub}), more than "
+                         f"{MAX_RK4_STEPS}: shorten it, or lower control_rate or substeps")
     stage_t = (np.arange(n_steps)[:, None] * h + np.array([0.0, h / 2, h])).ravel()
     rq, rqd, rqdd = trajectory.evaluate(np.append(stage_t, (n - 1) * Ts))
 
