@@ -220,17 +220,17 @@ def simulate(robot: RobotModel, X: ArrayLike, trajectory: Trajectory, fs: float 
     initial_error : array_like, optional
         ``q(0) - q_r(0)`` in rad.
 
-    Raises
-    ------
-    ValueError
-        When the run needs more than ``MAX_RK4_STEPS`` (``10**7``) integration steps, or
-        for parameters outside their stated ranges.
-
     Returns
     -------
     SimulationData
         ``t`` (s, from 0), ``q`` and ``tau`` at the sampling instants (``tau`` is the
         torque applied at that instant), true ``qd``, ``qdd`` and the reference.
+
+    Raises
+    ------
+    ValueError
+        When the run needs more than ``MAX_RK4_STEPS`` (``10**7``) integration steps, or
+        for parameters outside their stated ranges.
     """
     fs = check.real("fs", fs, low=0.0, low_open=True)
     Xa = np.asarray(X, dtype=float)
