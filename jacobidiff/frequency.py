@@ -227,7 +227,7 @@ class FrequencyResponse:
         -------
         (Figure, ndarray of Axes)
         """
-        return extension("response_plot")([self], **kwargs)  # type: ignore[no-any-return]
+        return extension("response_plot")([self], **kwargs)
 
     @property
     def nyquist(self) -> float:
