@@ -36,7 +36,8 @@ from jacobidiff.spectra import estimate_spectra
 
 
 def _clear_caches() -> None:
-    for fn in (autodesign.profile, autodesign._stack, autodesign._degree,
+    autodesign.clear_profile_cache()
+    for fn in (autodesign._stack, autodesign._degree,
                designs.optimal_xi, discretization._log_end_mean, rejection.legendre_design,
                rejection._derivative_matrix):
         fn.cache_clear()

@@ -46,11 +46,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import special
 
+from . import _validation as check
 from .designs import CausalJacobi, CentralJacobi, optimal_xi
 from .discretization import WeightedFit, fit_weights, tap_positions
 from .filters import FIRFilter
-from .rejection import constrained_taps, fit_taps
+from .polynomials import shifted_jacobi_roots
+from .rejection import batch_taps, constrained_taps, fit_taps
 from .spectra import Spectrum, band_limited, tap_mse, white_noise
 
 if TYPE_CHECKING:
@@ -60,6 +63,8 @@ if TYPE_CHECKING:
 N_REF = 256
 #: Frequency grid of the profiles: ``PROFILE_GRID`` points per reference sampling rate.
 PROFILE_GRID = 4096
+#: Subsampling of the profile grid used by the screening integrals.
+_SCREEN_STRIDE = 2
 #: Families realized exactly at the user's rate after screening.
 FINALISTS = 6
 #: Largest window considered (sampling intervals) when the record length is not given.
@@ -208,7 +213,102 @@ def _xi_value(kind: str, order: int, kappa: float, mu: float, q: int, xi: float 
 
 @functools.lru_cache(maxsize=4096)
 def _degree(kind: str, order: int, kappa: float, mu: float, q: int, xi: float | str) -> int:
-    return _design(kind, order, kappa, mu, q, xi, 2 * (order + q + 2)).exactness_degree
+    d = _design(kind, order, kappa, mu, q, xi, 2 * (order + q + 2))
+    if kind == "causal" and not isinstance(xi, str):
+        # exactness_degree compares xi with every root of P_(q+1); below the smallest root
+        # (optimal_xi, cached) that one is the nearest, so the roots need not be recomputed
+        root = optimal_xi(order, kappa, mu, q)
+        if float(xi) <= root:
+            return order + q + 1 if abs(root - float(xi)) <= 1e-12 else order + q
+    return d.exactness_degree
+
+
+def shifted_roots_batch(n: int, alpha: NDArray[np.float64],
+                        beta: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Roots on (0, 1), ascending, of ``P_n^(alpha, beta)`` for every pair (one row each).
+
+    The eigenvalues of the Jacobi matrices (Golub–Welsch, one batched symmetric eigensolve)
+    polished by one Newton step, as :func:`scipy.special.roots_jacobi` does one pair at a
+    time; the same roots as :func:`jacobidiff.polynomials.shifted_jacobi_roots` to
+    rounding. A row that is not finite is computed by that function.
+    """
+    a = np.asarray(alpha, dtype=float)[:, None]
+    b = np.asarray(beta, dtype=float)[:, None]
+    k = np.arange(n)
+    s = 2.0 * k + a + b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        diag = (b * b - a * a) / (s * (s + 2.0))
+        diag[:, 0] = ((b - a) / (a + b + 2.0))[:, 0]
+        j = k[1:]
+        sj = s[:, 1:]
+        off = np.sqrt(4.0 * j * (j + a) * (j + b) * (j + a + b)
+                      / (sj * sj * (sj + 1.0) * (sj - 1.0)))
+        jac = np.zeros((a.shape[0], n, n))
+        jac[:, k, k] = diag
+        jac[:, j, j - 1] = off
+        jac[:, j - 1, j] = off
+        ok = np.all(np.isfinite(jac), axis=(1, 2))
+        jac[~ok] = np.eye(n)
+        x = np.linalg.eigvalsh(jac)
+        y = special.eval_jacobi(n, a, b, x)
+        dy = 0.5 * (n + a + b + 1.0) * special.eval_jacobi(n - 1, a + 1.0, b + 1.0, x)
+        x = np.sort((x - y / dy + 1.0) / 2.0, axis=1)
+    ok &= np.all(np.isfinite(x), axis=1)
+    for i in np.flatnonzero(~ok):
+        x[i] = shifted_jacobi_roots(n, float(a[i, 0]), float(b[i, 0]))
+    return np.asarray(x)
+
+
+_META: dict[tuple[str, int, float, float, int, float | str], tuple[int, float] | None] = {}
+
+
+def _family_meta(kind: str, order: int, fams: Sequence[Family]
+                 ) -> list[tuple[int, float] | None]:
+    """``(exactness degree, xi)`` of every family (``None`` if it is not a valid design).
+
+    The values of :func:`_degree` and :func:`_xi_value`, with the roots of all the
+    families' ``P_(q+1)^(mu+n, kappa+n)`` computed together (:func:`shifted_roots_batch`);
+    cached.
+    """
+    todo = [fam for fam in dict.fromkeys(fams) if (kind, order, *fam) not in _META]
+    valid: dict[tuple[float, float, float | str], bool] = {}
+    by_n: dict[int, list[Family]] = {}
+    for fam in todo:
+        kappa, mu, q, xi = fam
+        vkey = (kappa, mu, xi)
+        if vkey not in valid:
+            try:
+                _design(kind, order, kappa, mu, 0, xi, 2 * (order + 2))
+                valid[vkey] = True
+            except ValueError:
+                valid[vkey] = False
+        try:
+            check.integer("q", q, low=0, high=check.MAX_Q)
+        except ValueError:
+            _META[(kind, order, *fam)] = None
+            continue
+        if not valid[vkey]:
+            _META[(kind, order, *fam)] = None
+            continue
+        by_n.setdefault(q + 1, []).append(fam)
+    for n, group in by_n.items():
+        roots = shifted_roots_batch(n, np.array([f[1] + order for f in group]),
+                                    np.array([f[0] + order for f in group]))
+        for fam, root in zip(group, roots, strict=True):
+            q, xi = fam[2], fam[3]
+            if kind == "central":
+                xv = 0.5
+            else:
+                xv = float(root[0]) if xi == "optimal" else float(xi)
+            if kind == "causal" and xi == "optimal":
+                degree = order + q + 1
+            else:
+                degree = order + q + 1 if np.any(np.abs(root - xv) <= 1e-12) else order + q
+            _META[(kind, order, *fam)] = (degree, xv)
+    out = [_META[(kind, order, *fam)] for fam in fams]
+    if len(_META) > 4 * _PROFILE_CACHE_SIZE:
+        _META.clear()  # small entries; a bound, not a policy
+    return out
 
 
 def fast_taps(kind: str, order: int, kappa: float, mu: float, q: int, xi: float | str, N: int,
@@ -230,16 +330,16 @@ def fast_taps(kind: str, order: int, kappa: float, mu: float, q: int, xi: float 
 class Profile:
     """A family realized at ``N_REF`` intervals and ``fs = N_REF`` (so ``T = 1``).
 
-    ``nu`` cycles per window; ``err2 = |G - (j 2 pi nu)^n|^2`` and ``gain2 = |G|^2``
-    (``G`` the response relative to the estimated instant); ``nu_c`` the normalized
-    ``-3dB`` cutoff; ``l2sq`` and ``l1`` the noise gains of the reference taps;
-    ``cum_err2`` the running integral of ``err2`` over ``nu``.
+    ``nu`` cycles per window (every ``_SCREEN_STRIDE``-th point of the ``PROFILE_GRID``
+    grid, the points the screening integrates over); ``err2 = |G - (j 2 pi nu)^n|^2`` and
+    ``gain2 = |G|^2`` there (``G`` the response relative to the estimated instant);
+    ``nu_c`` the normalized ``-3dB`` cutoff (interpolated on the full grid); ``l2sq`` and
+    ``l1`` the noise gains of the reference taps.
     """
 
     nu: NDArray[np.float64]
     err2: NDArray[np.float64]
     gain2: NDArray[np.float64]
-    cum_err2: NDArray[np.float64]
     nu_c: float
     l2sq: float
     l1: float
@@ -247,40 +347,131 @@ class Profile:
     degree: int
 
 
-@functools.lru_cache(maxsize=8192)
+#: Largest number of profiles kept in memory (oldest evicted first).
+_PROFILE_CACHE_SIZE = 8192
+_PROFILES: dict[tuple[str, int, float, float, int, float | str], Profile | None] = {}
+
+
+def clear_profile_cache() -> None:
+    """Forget every computed family profile (the next search recomputes them)."""
+    _PROFILES.clear()
+    _META.clear()
+
+
 def profile(kind: str, order: int, kappa: float, mu: float, q: int,
             xi: float | str) -> Profile | None:
-    """The normalized profile of a family (``None`` if it cannot be realized)."""
-    n_ref = N_REF
+    """The normalized profile of a family (``None`` if it cannot be realized); cached."""
+    key = (kind, order, kappa, mu, q, xi)
+    if key not in _PROFILES:
+        _compute_profiles(kind, order, [(kappa, mu, q, xi)])
+    return _PROFILES[key]
+
+
+def _ref_weights(kappa: float, mu: float) -> NDArray[np.float64] | None:
     try:
-        taps, lag = fast_taps(kind, order, kappa, mu, q, xi, n_ref, float(n_ref))
+        return fit_weights(tap_positions(N_REF, "exact"), 0.5 / N_REF, mu, kappa)
     except ValueError:
         return None
-    if not np.all(np.isfinite(taps)):
-        return None
+
+
+def _compute_profiles(kind: str, order: int, fams: Sequence[Family]
+                      ) -> tuple[list[Profile | None], NDArray[np.float64],
+                                 NDArray[np.float64]]:
+    """Profiles of ``fams`` computed together and cached (see :class:`Profile`).
+
+    Returns the profiles (``None`` for a family that cannot be realized) and the stacked
+    ``err2`` and ``gain2`` of the realized ones, in order. The taps of the families of one
+    exactness degree come from one batched solve (:func:`jacobidiff.rejection.batch_taps`)
+    and every response from one FFT: the same values as one family at a time, to rounding.
+    """
+    n_ref = N_REF
     m = PROFILE_GRID
+    weights: dict[tuple[float, float], NDArray[np.float64] | None] = {}
+    meta: list[tuple[int, float, float] | None] = []  # (degree, xi, lag) per family
+    for (kappa, mu, _, _), fm in zip(fams, _family_meta(kind, order, fams), strict=True):
+        if fm is None:
+            meta.append(None)
+            continue
+        degree, xv = fm
+        if (kappa, mu) not in weights:
+            weights[kappa, mu] = _ref_weights(kappa, mu)
+        meta.append(None if weights[kappa, mu] is None else (degree, xv, xv * n_ref))
+    taps = np.full((len(fams), n_ref + 1), np.nan)
+    by_degree: dict[int, list[int]] = {}
+    for i, item in enumerate(meta):
+        if item is not None:
+            by_degree.setdefault(item[0], []).append(i)
+    for degree, rows in by_degree.items():
+        w = np.stack([weights[fams[i][0], fams[i][1]] for i in rows])  # type: ignore[misc]
+        lags = np.array([meta[i][2] for i in rows])  # type: ignore[index]
+        try:
+            taps[rows] = batch_taps(w, order, degree, lags, float(n_ref))
+        except ValueError:
+            continue
+    good = [i for i, item in enumerate(meta)
+            if item is not None and bool(np.all(np.isfinite(taps[i])))]
+    h = taps[good]
+    lag = np.array([meta[i][2] for i in good])  # type: ignore[index]
     k = np.arange(m // 2 + 1)
     nu = k * n_ref / m
-    resp = np.fft.rfft(taps, n=m) * np.exp(2j * np.pi * lag * k / m)
-    ideal = (2j * np.pi * nu) ** order
-    err2 = np.abs(resp - ideal) ** 2
-    gain2 = np.abs(resp) ** 2
-    amp = np.sqrt(gain2[1:]) / (2 * np.pi * nu[1:]) ** order
-    below = np.flatnonzero(amp < 1.0 / math.sqrt(2.0))
-    if below.size == 0:
-        return None
-    j = int(below[0]) + 1
-    a0, a1 = (amp[j - 2], amp[j - 1]) if j >= 2 else (1.0, amp[0])
-    x0 = nu[j - 1]
-    frac = (a0 - 1.0 / math.sqrt(2.0)) / (a0 - a1) if a0 != a1 else 0.0
-    nu_c = float(x0 + frac * (nu[1] - nu[0]))
-    cum = np.concatenate([[0.0], np.cumsum((err2[1:] + err2[:-1]) / 2 * (nu[1] - nu[0]))])
-    for arr in (nu, err2, gain2, cum):
+    spec = np.fft.rfft(h, n=m, axis=-1)
+    # the -3 dB crossing on the full grid (the modulus needs no phase), looked for in the
+    # first columns, then in the rest for the families that have not crossed there
+    ideal_amp = (2 * np.pi * nu[1:]) ** order
+    head = min(k.size - 1, 512)
+
+    def amplitude(rows: NDArray[np.intp] | slice, cols: slice) -> NDArray[np.float64]:
+        part = spec[rows, cols]
+        return np.asarray(np.sqrt(part.real ** 2 + part.imag ** 2)
+                          / ideal_amp[cols.start - 1:cols.stop - 1])
+
+    amp = amplitude(slice(None), slice(1, head + 1))
+    below = amp < 1.0 / math.sqrt(2.0)
+    reached = np.any(below, axis=1)
+    late = np.flatnonzero(~reached)
+    if late.size and head < k.size - 1:
+        amp = np.concatenate([amp, np.full((amp.shape[0], k.size - 1 - head), np.nan)], axis=1)
+        amp[late, head:] = amplitude(late, slice(head + 1, k.size))
+        below = amp < 1.0 / math.sqrt(2.0)
+        reached = np.any(below, axis=1)
+    # the screening grid: the response relative to the estimated instant, one phase per
+    # distinct lag (central designs share one), in real arithmetic (cheaper than exp)
+    stride = _SCREEN_STRIDE
+    ks = k[::stride]
+    sub = spec[:, ::stride]
+    lags, which = np.unique(lag, return_inverse=True)
+    theta = 2.0 * np.pi * lags[:, None] * ks / m
+    cos, sin = np.cos(theta)[which], np.sin(theta)[which]
+    re = sub.real * cos - sub.imag * sin
+    im = sub.real * sin + sub.imag * cos
+    ideal = (2j * np.pi * nu[::stride]) ** order
+    err2 = (re - ideal.real) ** 2 + (im - ideal.imag) ** 2
+    gain2 = sub.real ** 2 + sub.imag ** 2
+    nu_s = nu[::stride]
+    l2sq = np.sum(h * h, axis=1)
+    l1 = np.sum(np.abs(h), axis=1)
+    for arr in (nu_s, err2, gain2):
         arr.setflags(write=False)
-    return Profile(nu=nu, err2=err2, gain2=gain2, cum_err2=cum, nu_c=nu_c,
-                   l2sq=float(np.sum(taps * taps)), l1=float(np.sum(np.abs(taps))),
-                   xi=_xi_value(kind, order, kappa, mu, q, xi),
-                   degree=_degree(kind, order, kappa, mu, q, xi))
+    out: list[Profile | None] = [None] * len(fams)
+    keep = []
+    for r, i in enumerate(good):
+        if not reached[r]:
+            continue
+        keep.append(r)
+        a = amp[r]
+        j = int(np.argmax(below[r])) + 1
+        a0, a1 = (a[j - 2], a[j - 1]) if j >= 2 else (1.0, a[0])
+        x0 = nu[j - 1]
+        frac = (a0 - 1.0 / math.sqrt(2.0)) / (a0 - a1) if a0 != a1 else 0.0
+        degree, xv, _ = meta[i]  # type: ignore[misc]
+        out[i] = Profile(nu=nu_s, err2=err2[r], gain2=gain2[r],
+                         nu_c=float(x0 + frac * (nu[1] - nu[0])), l2sq=float(l2sq[r]),
+                         l1=float(l1[r]), xi=xv, degree=degree)
+    for fam, prof in zip(fams, out, strict=True):
+        if len(_PROFILES) >= _PROFILE_CACHE_SIZE:
+            del _PROFILES[next(iter(_PROFILES))]
+        _PROFILES[(kind, order, *fam)] = prof
+    return out, err2[keep], gain2[keep]
 
 
 def families(req: Request) -> list[Family]:
@@ -305,18 +496,16 @@ def families(req: Request) -> list[Family]:
         xis = (xi, 0.0)  # the delay-free estimators always meet max_delay
     out: list[Family] = []
     seen: set[tuple[float, float, int, float]] = set()
-    for k, m in pairs:
-        for q, x in ((q, x) for q in sorted(q_values) for x in xis):
-            fam: Family = (float(k), float(m), int(q), x)
-            try:
-                key = (fam[0], fam[1], _degree(req.kind, req.order, *fam),
-                       _xi_value(req.kind, req.order, *fam))
-            except ValueError:
-                continue
-            if req.rule == "exact" and key in seen:
-                continue  # same weights, degree and instant: the same exact taps
-            seen.add(key)
-            out.append(fam)
+    grid: list[Family] = [(float(k), float(m), int(q), x) for k, m in pairs
+                          for q in sorted(q_values) for x in xis]
+    for fam, fm in zip(grid, _family_meta(req.kind, req.order, grid), strict=True):
+        if fm is None:
+            continue
+        key = (fam[0], fam[1], fm[0], fm[1])
+        if req.rule == "exact" and key in seen:
+            continue  # same weights, degree and instant: the same exact taps
+        seen.add(key)
+        out.append(fam)
     return out
 
 
@@ -349,23 +538,26 @@ class _Stack:
     degree: NDArray[np.int64]
 
 
-#: Subsampling of the profile grid used by the screening integrals.
-_SCREEN_STRIDE = 2
-
-
 @functools.lru_cache(maxsize=64)
 def _stack(kind: str, order: int, fams: tuple[Family, ...]) -> _Stack:
-    profs = [(fam, profile(kind, order, *fam)) for fam in fams]
-    ok = [(fam, p) for fam, p in profs if p is not None]
-    stride = _SCREEN_STRIDE
+    todo = [fam for fam in fams if (kind, order, *fam) not in _PROFILES]
+    if len(todo) == len(fams) and len(set(fams)) == len(fams):
+        # nothing cached (the first search of a process): one batch, its arrays used directly
+        profs, err2, gain2 = _compute_profiles(kind, order, fams)
+        ok = [(fam, p) for fam, p in zip(fams, profs, strict=True) if p is not None]
+    else:
+        if todo:
+            _compute_profiles(kind, order, list(dict.fromkeys(todo)))
+        ok = [(fam, p) for fam in fams if (p := _PROFILES[(kind, order, *fam)]) is not None]
+        err2 = np.stack([p.err2 for _, p in ok]) if ok else np.zeros((0, 0))
+        gain2 = np.stack([p.gain2 for _, p in ok]) if ok else np.zeros((0, 0))
     if not ok:
         empty = np.zeros(0)
         return _Stack((), empty, np.zeros((0, 0)), np.zeros((0, 0)), empty, empty, empty, empty,
                       np.zeros(0, dtype=np.int64))
-    nu = ok[0][1].nu[::stride]
+    nu = ok[0][1].nu
     return _Stack(fams=tuple(f for f, _ in ok), nu=nu,
-                  err2=np.stack([p.err2[::stride] for _, p in ok]),
-                  gain2=np.stack([p.gain2[::stride] for _, p in ok]),
+                  err2=np.ascontiguousarray(err2), gain2=np.ascontiguousarray(gain2),
                   nu_c=np.array([p.nu_c for _, p in ok]),
                   l2sq=np.array([p.l2sq for _, p in ok]),
                   l1=np.array([p.l1 for _, p in ok]),

@@ -205,3 +205,42 @@ def fit_taps(weights: NDArray[np.float64], order: int, degree: int, lags: ArrayL
     if not ok:
         h = np.stack([_qr_solution(A, w, rhs[:, j]) for j in range(lag.size)], axis=-1)
     return np.asarray(h.T)
+
+
+def batch_taps(weights: NDArray[np.float64], order: int, degree: int, lags: ArrayLike,
+               fs: float) -> NDArray[np.float64]:
+    """Exact-rule taps (no rejection) of several kernels of one degree at once.
+
+    ``weights`` has shape ``(m, ntaps)`` (one row per kernel) and ``lags`` ``m`` values;
+    returns ``(m, ntaps)`` taps, each row :func:`constrained_taps` of its weights and lag
+    to rounding: one batched solve of the ``m`` Gram systems with two refinement steps,
+    and :func:`constrained_taps` itself for any row whose constraint residual exceeds
+    the same tolerance (or is not finite).
+    """
+    w = np.asarray(weights, dtype=float)
+    lag = np.asarray(lags, dtype=float)
+    ntaps = w.shape[1]
+    A = legendre_design(ntaps, degree).T  # (degree + 1, ntaps)
+    span = max(ntaps - 1, 1)
+    zstar = 2.0 * lag / span - 1.0
+    b = (-2.0 * fs / span) ** order * (legendre.legvander(zstar, degree)
+                                       @ _derivative_matrix(order, degree))
+    AW = A[None, :, :] * w[:, None, :]
+    gram = np.einsum("fik,jk->fij", AW, A)
+    bad = np.zeros(lag.size, dtype=bool)
+    try:
+        h = np.einsum("fik,fi->fk", AW, np.linalg.solve(gram, b[..., None])[..., 0])
+        for _ in range(2):
+            r = b - np.einsum("ik,fk->fi", A, h)
+            h = h + np.einsum("fik,fi->fk", AW, np.linalg.solve(gram, r[..., None])[..., 0])
+    except np.linalg.LinAlgError:
+        h = np.full_like(w, np.nan)
+    with np.errstate(invalid="ignore", over="ignore"):
+        scale = (np.max(np.einsum("ik,fk->fi", np.abs(A), np.abs(h)), axis=1)
+                 + np.max(np.abs(b), axis=1))
+        resid = np.max(np.abs(np.einsum("ik,fk->fi", A, h) - b), axis=1)
+        bad = ~np.all(np.isfinite(h), axis=1) | ~(resid <= _REFINE_TOL * np.maximum(scale,
+                                                                                    1e-300))
+    for i in np.flatnonzero(bad):
+        h[i] = constrained_taps(w[i], order, degree, float(lag[i]), fs)
+    return np.asarray(h)
