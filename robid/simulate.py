@@ -172,10 +172,11 @@ def add_noise(x: ArrayLike, snr_db: float, *, kind: str = "amplitude",
 
     The realization is scaled exactly (per column along ``axis``), not only in
     expectation. ``distribution`` is ``"gaussian"`` or ``"uniform"`` (zero mean).
+    Domain: ``snr_db`` in ``[-200, 300]`` dB, finite ``|x| <= 1e150``.
     """
     check.choice("kind", kind, SNR_KINDS)
     check.choice("distribution", distribution, NOISE_DISTRIBUTIONS)
-    level = check.real("snr_db", snr_db)
+    level = check.real("snr_db", snr_db, low=-200.0, high=300.0)  # 10**(-snr/10) finite
     xa = check.signal("x", x, axis=axis)
     # |x| <= 1e150: the power SNR sums x^2, which must stay finite
     check.bounded("x", xa, 1e150)
