@@ -440,13 +440,26 @@ def _compute_profiles(kind: str, order: int, fams: Sequence[Family]
     ks = k[::stride]
     sub = spec[:, ::stride]
     lags, which = np.unique(lag, return_inverse=True)
+    if 2 * lags.size > lag.size:
+        lags, which = lag, np.arange(lag.size)  # mostly distinct: no gather
     theta = 2.0 * np.pi * lags[:, None] * ks / m
-    cos, sin = np.cos(theta)[which], np.sin(theta)[which]
-    re = sub.real * cos - sub.imag * sin
-    im = sub.real * sin + sub.imag * cos
+    cos, sin = np.cos(theta), np.sin(theta)
+    if lags.size != lag.size:
+        cos, sin = cos[which], sin[which]
+    sr, si = sub.real, sub.imag
+    gain2 = sr * sr
+    gain2 += si * si
     ideal = (2j * np.pi * nu[::stride]) ** order
-    err2 = (re - ideal.real) ** 2 + (im - ideal.imag) ** 2
-    gain2 = sub.real ** 2 + sub.imag ** 2
+    re = sr * cos
+    re -= si * sin
+    re -= ideal.real
+    im = sr * sin
+    im += si * cos
+    im -= ideal.imag
+    re *= re
+    im *= im
+    err2 = re
+    err2 += im
     nu_s = nu[::stride]
     l2sq = np.sum(h * h, axis=1)
     l1 = np.sum(np.abs(h), axis=1)

@@ -226,19 +226,21 @@ def batch_taps(weights: NDArray[np.float64], order: int, degree: int, lags: Arra
     b = (-2.0 * fs / span) ** order * (legendre.legvander(zstar, degree)
                                        @ _derivative_matrix(order, degree))
     AW = A[None, :, :] * w[:, None, :]
-    gram = np.einsum("fik,jk->fij", AW, A)
-    bad = np.zeros(lag.size, dtype=bool)
+    gram = AW @ A.T  # batched products (BLAS): rounding-level differences only
+
+    def spread(c: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.asarray((c[:, None, :] @ AW)[:, 0, :])
+
     try:
-        h = np.einsum("fik,fi->fk", AW, np.linalg.solve(gram, b[..., None])[..., 0])
+        h = spread(np.linalg.solve(gram, b[..., None])[..., 0])
         for _ in range(2):
-            r = b - np.einsum("ik,fk->fi", A, h)
-            h = h + np.einsum("fik,fi->fk", AW, np.linalg.solve(gram, r[..., None])[..., 0])
+            r = b - h @ A.T
+            h = h + spread(np.linalg.solve(gram, r[..., None])[..., 0])
     except np.linalg.LinAlgError:
         h = np.full_like(w, np.nan)
     with np.errstate(invalid="ignore", over="ignore"):
-        scale = (np.max(np.einsum("ik,fk->fi", np.abs(A), np.abs(h)), axis=1)
-                 + np.max(np.abs(b), axis=1))
-        resid = np.max(np.abs(np.einsum("ik,fk->fi", A, h) - b), axis=1)
+        scale = np.max(np.abs(h) @ np.abs(A).T, axis=1) + np.max(np.abs(b), axis=1)
+        resid = np.max(np.abs(h @ A.T - b), axis=1)
         bad = ~np.all(np.isfinite(h), axis=1) | ~(resid <= _REFINE_TOL * np.maximum(scale,
                                                                                     1e-300))
     for i in np.flatnonzero(bad):
