@@ -465,21 +465,23 @@ def _compute_profiles(kind: str, order: int, fams: Sequence[Family]
     l1 = np.sum(np.abs(h), axis=1)
     for arr in (nu_s, err2, gain2):
         arr.setflags(write=False)
+    # linear interpolation of the crossing between the last point above and the first below
+    first = np.argmax(below, axis=1)  # j - 1 for the first point j of amp below -3 dB
+    rows = np.arange(first.size)
+    a1 = amp[rows, first]
+    a0 = np.where(first >= 1, amp[rows, np.maximum(first - 1, 0)], 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        frac = np.where(a0 != a1, (a0 - 1.0 / math.sqrt(2.0)) / (a0 - a1), 0.0)
+    nu_c = nu[first] + frac * (nu[1] - nu[0])
     out: list[Profile | None] = [None] * len(fams)
     keep = []
     for r, i in enumerate(good):
         if not reached[r]:
             continue
         keep.append(r)
-        a = amp[r]
-        j = int(np.argmax(below[r])) + 1
-        a0, a1 = (a[j - 2], a[j - 1]) if j >= 2 else (1.0, a[0])
-        x0 = nu[j - 1]
-        frac = (a0 - 1.0 / math.sqrt(2.0)) / (a0 - a1) if a0 != a1 else 0.0
         degree, xv, _ = meta[i]  # type: ignore[misc]
-        out[i] = Profile(nu=nu_s, err2=err2[r], gain2=gain2[r],
-                         nu_c=float(x0 + frac * (nu[1] - nu[0])), l2sq=float(l2sq[r]),
-                         l1=float(l1[r]), xi=xv, degree=degree)
+        out[i] = Profile(nu=nu_s, err2=err2[r], gain2=gain2[r], nu_c=float(nu_c[r]),
+                         l2sq=float(l2sq[r]), l1=float(l1[r]), xi=xv, degree=degree)
     for fam, prof in zip(fams, out, strict=True):
         if len(_PROFILES) >= _PROFILE_CACHE_SIZE:
             del _PROFILES[next(iter(_PROFILES))]
