@@ -11,11 +11,13 @@ is left free or a constraint is given. The search, for a derivative order, a kin
    the neighbours of the best), ``xi`` the optimal root (and its reduction to meet
    ``max_delay``).
 2. **Screening without realizing at the user's rate.** Each family is realized once at a
-   reference window of ``N_REF`` intervals (cached with :func:`functools.lru_cache` by
-   kind, order, ``kappa, mu, q, xi``). The continuous kernel's cutoff scales as ``1/T``,
-   so its normalized cutoff ``nu_c = f_c T`` gives the window ``N ≈ nu_c fs / f_c`` and its
-   normalized response predicts the objective (MSE, noise gains, delay, attenuation) at
-   that window before anything else is computed.
+   reference window of ``N_REF`` intervals (cached by kind, order, ``kappa, mu, q, xi``;
+   all the families of a search are computed together: their roots in one batched
+   eigensolve, the taps of one exactness degree in one batched solve, one FFT). The
+   continuous kernel's cutoff scales as ``1/T``, so its normalized cutoff
+   ``nu_c = f_c T`` gives the window ``N ≈ nu_c fs / f_c`` and its normalized response
+   predicts the objective (MSE, noise gains, delay, attenuation) at that window before
+   anything else is computed.
 3. **Exact evaluation of the best few.** The ``FINALISTS`` best families (and those
    tied with them) are realized at ``fs`` with the exact rule (and the rejected
    frequencies), their window moved to the one whose realized cutoff is closest to the
