@@ -469,9 +469,9 @@ def _compute_profiles(kind: str, order: int, fams: Sequence[Family]
         arr.setflags(write=False)
     # linear interpolation of the crossing between the last point above and the first below
     first = np.argmax(below, axis=1)  # j - 1 for the first point j of amp below -3 dB
-    rows = np.arange(first.size)
-    a1 = amp[rows, first]
-    a0 = np.where(first >= 1, amp[rows, np.maximum(first - 1, 0)], 1.0)
+    idx = np.arange(first.size)
+    a1 = amp[idx, first]
+    a0 = np.where(first >= 1, amp[idx, np.maximum(first - 1, 0)], 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
         frac = np.where(a0 != a1, (a0 - 1.0 / math.sqrt(2.0)) / (a0 - a1), 0.0)
     nu_c = nu[first] + frac * (nu[1] - nu[0])
