@@ -35,6 +35,8 @@ Array = NDArray[np.float64]
 SNR_KINDS: tuple[str, ...] = ("amplitude", "power")
 #: Largest number of RK4 steps of one simulation (checked before anything is allocated).
 MAX_RK4_STEPS = 10**7
+#: A state beyond this magnitude means the explicit integration diverged.
+_DIVERGED = 1e100
 NOISE_DISTRIBUTIONS: tuple[str, ...] = ("gaussian", "uniform")
 
 
@@ -310,6 +312,12 @@ def simulate(robot: RobotModel, X: ArrayLike, trajectory: Trajectory, fs: float 
                 qd = qd + h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
                 e_int = e_int + h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
                 step += 1
+                if not (np.abs(q).max() < _DIVERGED and np.abs(qd).max() < _DIVERGED):
+                    raise ValueError(
+                        f"the simulation diverged at t = {step * h:.4g} s (|q| or |qd| beyond "
+                        f"{_DIVERGED:g}): the control law is too stiff for RK4 with "
+                        f"{ratio * nsub} steps per sample at fs={fs:g} Hz; raise substeps "
+                        "or fs, or lower the gains")
     t_out = np.arange(n, dtype=float) * Ts
     q_ref = trajectory.evaluate(t_out)[0]
     return SimulationData(t=t_out, q=out_q, tau=out_tau, qd=out_qd, qdd=out_qdd, q_ref=q_ref,

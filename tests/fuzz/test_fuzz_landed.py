@@ -68,7 +68,7 @@ def test_export_raises_only_value_or_type_errors(fmt: Any, dtype: Any, name: Any
         try:
             _filter().export(fmt, dtype=dtype, name=name, out_dir=tmp, block_size=block,
                              input_range=input_range)
-        except EXPECTED:
+        except (*EXPECTED, OSError):  # writing files: a name too long for the file system
             return
 
 
