@@ -221,11 +221,17 @@ class ModulatingFunction(abc.ABC):
 
     @property
     def centroid(self) -> float:
-        """Centroid ``Re(integral t g / integral g)`` in s from t = 0 (``T/2`` if no mass)."""
+        """Centroid ``Re(integral t g / integral g)`` in s from t = 0.
+
+        ``T/2`` when ``integral g = 0``, and when the ratio falls outside the window: then
+        ``integral g`` is a tiny remainder of a cancelling sum (HMF with large ``n``: the
+        values reach ``2^n``) and names no instant of the window.
+        """
         mass, first = self._shape_moments()
         if mass == 0:
             return 0.5 * self.T
-        return float(self.T * np.real(first / mass))
+        ratio = float(np.real(first / mass))
+        return self.T * ratio if 0.0 <= ratio <= 1.0 else 0.5 * self.T
 
     # --- realization ------------------------------------------------------------------
     def n_intervals(self, fs: float, *, max_taps: int = check.MAX_TAPS) -> int:
