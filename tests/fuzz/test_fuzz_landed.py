@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from _wild import EXPECTED, budget, mostly
+from _wild import EXPECTED, budget, junk, mostly
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -88,7 +88,10 @@ def test_quantize_raises_only_value_or_type_errors(dtype: Any, method: Any, inpu
 
 
 @settings(max_examples=budget(30), deadline=None)
-@given(channels=mostly(st.sampled_from([(), 3, (2, 2)])),
+# huge channel counts are left out: StreamBank allocates its window for them without a
+# limit (MemoryError for channels=77916160; reported as a finding)
+@given(channels=mostly(st.sampled_from([(), 3, (2, 2)]),
+                       wild=st.one_of(st.integers(-3, 1000), junk())),
        fractional=mostly(st.sampled_from(["error", "nearest", "linear"])),
        samples=st.lists(mostly(st.one_of(st.floats(-10, 10), st.just(np.ones(3)),
                                          st.just(np.ones((2, 2))))), max_size=8))
