@@ -95,6 +95,9 @@ class Derivative:
         return self.filter.delay
 
 
+#: Largest |sample| accepted: the band and spectra estimates sum squares of the samples.
+MAX_ABS = 1e150
+
 def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | None = None,
                   kind: Literal["central", "causal"] = "central", axis: int = -1,
                   noise: Any = None, max_delay: float | None = None,
@@ -104,9 +107,9 @@ def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | No
     Parameters
     ----------
     x : array_like or dask.array.Array
-        Real samples at rate ``fs`` (units), at least 8 along ``axis``; any number of
-        dimensions (every channel gets the same filter). A dask array is differentiated
-        lazily (see Notes).
+        Real samples at rate ``fs`` (units), at least 8 along ``axis``, ``|x| <= 1e150``;
+        any number of dimensions (every channel gets the same filter). A dask array is
+        differentiated lazily (see Notes).
     fs : float
         Sampling rate in Hz.
     order : int, default 1
@@ -138,7 +141,8 @@ def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | No
     Raises
     ------
     ValueError
-        For a record shorter than 8 samples, non-finite samples, an order outside 0..4, a
+        For a record shorter than 8 samples, non-finite samples or samples beyond
+        :data:`MAX_ABS`, an order outside 0..4, a
         cutoff outside ``(0, fs/2)`` or an unknown kind (the message names the parameter).
         For a dask record, non-finite samples are found only where they are read: in the
         excerpt (at the call) or, elsewhere, when the result is computed.
@@ -188,6 +192,7 @@ def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | No
         n = arr.shape[axis % arr.ndim]
     if np.iscomplexobj(arr):
         raise TypeError("x must be real, got a complex array")
+    check.bounded("x", arr, MAX_ABS)  # the spectra sum squares of the samples
     axis = axis % arr.ndim
     noise_model = as_spectrum(noise, "noise")
     band = None

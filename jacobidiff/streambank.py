@@ -63,6 +63,9 @@ class AlignedEstimates(NamedTuple):
     values: NDArray[np.float64]
 
 
+#: Default largest ring buffer of a bank (values), 800 MB of float64.
+MAX_ELEMENTS = 10**8
+
 class StreamBank:
     """Run several FIR filters on a multi-channel signal, one sample per :meth:`push`.
 
@@ -80,6 +83,9 @@ class StreamBank:
     t0 : float, default 0.0
         Time stamp (s) of the first pushed sample; sample ``j`` is taken at
         ``t0 + j / fs``.
+    max_elements : int, default 10**8
+        Largest ring buffer (``2 x window x channels`` values) allocated; a larger bank
+        raises ``ValueError`` before allocating.
 
     Notes
     -----
@@ -113,7 +119,8 @@ class StreamBank:
     """
 
     def __init__(self, filters: Sequence[FIRFilter], channels: int | Sequence[int] = (), *,
-                 fractional: Fractional = "error", t0: float = 0.0) -> None:
+                 fractional: Fractional = "error", t0: float = 0.0,
+                 max_elements: int = MAX_ELEMENTS) -> None:
         fl = tuple(filters) if isinstance(filters, Sequence) else ()
         if not fl:
             raise ValueError("filters must be a non-empty sequence of FIRFilter")
@@ -166,6 +173,12 @@ class StreamBank:
                       label=f"{f.name}, aligned")
             for f, g, r in zip(fl, taps, offsets, strict=True))
         length = max(g.size for g in taps)
+        limit = check.integer("max_elements", max_elements, low=1)
+        ring = 2 * length * math.prod(self._shape)
+        if ring > limit:
+            raise ValueError(f"channels={self._shape} with {length}-sample windows need a "
+                             f"ring buffer of {ring} values, above max_elements={limit}; "
+                             "pass a larger max_elements to allow it")
         stacked = np.zeros((len(fl), length))
         for row, g in zip(stacked, taps, strict=True):
             row[length - g.size:] = g[::-1]    # window rows run oldest first

@@ -118,6 +118,9 @@ def build_system(data: MeasuredData, robot: RobotModel, model: str = "mf-power",
     if not isinstance(filters, FilterSet):
         raise TypeError(f"filters must be a robid.models.FilterSet, got "
                         f"{type(filters).__name__}")
+    # a decimation beyond the record would leave no row
+    decimation = check.integer("decimation", decimation, low=1,
+                               high=max(1, int(np.shape(data.q)[0])))
     if model == "idim":
         return idim_system(data, robot, filters, decimation=decimation, trim=trim)
     if model == "power":
@@ -222,7 +225,8 @@ def identify(data: MeasuredData, robot: RobotModel, model: str = "mf-power", *,
         Solver; WLS weights the row groups (joints for IDIM; a single group otherwise,
         where WLS equals OLS).
     decimation : int
-        ``n_d``: decimation factor (IDIM, power), anti-aliasing low-pass and default
+        ``n_d`` in ``[1, samples]``: decimation factor (IDIM, power), anti-aliasing
+        low-pass and default
         interval length ``n_d / fs`` (energy), default interval length and step (MF).
     intervals : float or sequence of float, optional
         Interval length(s) in s for energy / MF + power.

@@ -35,9 +35,9 @@ def _signal(n: int, scale: float, bad: float | None) -> np.ndarray:
     return x
 
 
-#: differentiate() estimates the record's spectrum (Welch), which overflows for samples
-#: near 1e300 (reported as a finding); its fuzz keeps |x| <= 1e16 until that is fixed.
-MODERATE_SIGNALS = st.tuples(st.integers(0, 400), st.sampled_from([1.0, 1e-300, 1e16]),
+#: differentiate() sums squares of the samples (Welch) and refuses |x| > 1e150 by name.
+MODERATE_SIGNALS = st.tuples(st.integers(0, 400),
+                             st.sampled_from([1.0, 1e-300, 1e16, 1e150, 1e300]),
                              st.sampled_from([None, np.nan, np.inf])).map(
     lambda s: _signal(*s))
 
@@ -88,10 +88,10 @@ def test_quantize_raises_only_value_or_type_errors(dtype: Any, method: Any, inpu
 
 
 @settings(max_examples=budget(30), deadline=None)
-# huge channel counts are left out: StreamBank allocates its window for them without a
-# limit (MemoryError for channels=77916160; reported as a finding)
+# huge channel counts must be refused by max_elements before any allocation
 @given(channels=mostly(st.sampled_from([(), 3, (2, 2)]),
-                       wild=st.one_of(st.integers(-3, 1000), junk())),
+                       wild=st.one_of(st.integers(-3, 1000), st.just(77916160),
+                                      st.just((10**5, 10**5)), junk())),
        fractional=mostly(st.sampled_from(["error", "nearest", "linear"])),
        samples=st.lists(mostly(st.one_of(st.floats(-10, 10), st.just(np.ones(3)),
                                          st.just(np.ones((2, 2))))), max_size=8))

@@ -102,9 +102,9 @@ def _identification_data() -> Any:
 @settings(max_examples=budget(6), deadline=None)
 @given(model=mostly(st.sampled_from(["idim", "energy", "power"])),
        lsq=mostly(st.sampled_from(["ols", "wls", "lsmr"])),
-       # integers beyond the float range are left out: robid.models.idim divides fs by an
-       # unvalidated decimation (OverflowError, reported as a finding)
-       decimation=mostly(st.integers(1, 20), wild=st.one_of(st.integers(-5, 10**6), junk())),
+       # decimation is checked against [1, samples] by name, huge integers included
+       decimation=mostly(st.integers(1, 20), wild=st.one_of(st.integers(-5, 10**6),
+                                                            st.just(10**400), junk())),
        trim=mostly(st.floats(0.0, 2.0)),
        intervals=mostly(st.one_of(st.none(), st.floats(0.05, 1.0))))
 def test_identify_raises_only_value_or_type_errors(model: Any, lsq: Any, decimation: Any,
