@@ -95,7 +95,7 @@ class Derivative:
         return self.filter.delay
 
 
-#: Largest |sample| accepted: the band and spectra estimates sum squares of the samples.
+#: Largest magnitude of a sample accepted: the band and spectra estimates sum its square.
 MAX_ABS = 1e150
 
 def differentiate(x: ArrayLike, fs: float, order: int = 1, *, cutoff: float | None = None,
