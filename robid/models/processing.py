@@ -372,6 +372,8 @@ def lowpass(x: ArrayLike, factor: int, axis: int = 0) -> Array:
 def trim_edges(n: int, fs: float, trim: float) -> slice:
     """Slice dropping ``trim`` seconds (rounded up to whole samples) at both ends of ``n``."""
     tr = check.real("trim", trim, low=0.0)
+    if tr * fs > n:  # removes everything; also keeps tr * fs finite before it is rounded
+        raise ValueError(f"trim={tr:g} s removes all {n} samples at {fs:g} Hz")
     k = math.ceil(tr * fs - 1e-9)
     if n - 2 * k < 2:
         raise ValueError(f"trim={tr:g} s removes all {n} samples at {fs:g} Hz")
