@@ -28,7 +28,6 @@ from typing import TYPE_CHECKING, Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from jacobidiff import FIRFilter, StreamBank
 from jacobidiff import _validation as check
 
 if TYPE_CHECKING:
@@ -62,42 +61,31 @@ class BackwardDifference:
     quadratics). Before enough samples exist the missing ones equal the first sample
     (zero velocity at start, consistent with a robot starting at rest).
 
-    The difference is the FIR filter :attr:`filter`, run on all joints at once by a
-    :class:`jacobidiff.StreamBank` started at rest on the first sample.
-
     Parameters
     ----------
     fs : float
         Sampling rate in Hz.
     steps : {1, 2}
         Number of past samples used.
-
-    Examples
-    --------
-    ``q = 100 t^2`` sampled at 100 Hz (``qd = 2 k`` at sample ``k``): the first estimate
-    starts at rest, the second sees the fictitious rest sample, then it is exact.
-
-    >>> d = BackwardDifference(100.0, steps=2)
-    >>> [d(np.array([0.01 * k**2])).round(9).tolist() for k in range(4)]
-    [[0.0], [1.5], [4.0], [6.0]]
     """
 
     def __init__(self, fs: float, steps: int = 1) -> None:
         self.fs = check.real("fs", fs, low=0.0, low_open=True)
         self.steps = check.integer("steps", steps, low=1, high=2)
-        taps, delay = (([self.fs, -self.fs], 0.5 / self.fs) if self.steps == 1 else
-                       ([1.5 * self.fs, -2.0 * self.fs, 0.5 * self.fs], 0.0))
-        self.filter = FIRFilter(taps, self.fs, order=1, delay=delay,
-                                label=f"{self.steps}-step backward difference")
-        self._bank: StreamBank | None = None
+        self._prev: list[Array] = []
 
-    def __call__(self, q: ArrayLike) -> Array:
+    def __call__(self, q: Array) -> Array:
         """Push ``q[k]`` and return the velocity estimate at ``t_k`` (rad/s)."""
-        qa = np.asarray(q, dtype=float)
-        if self._bank is None:
-            self._bank = StreamBank([self.filter], channels=qa.shape)
-            self._bank.fill(qa)
-        return self._bank.push(qa).values[0]
+        q = np.asarray(q, dtype=float)
+        if not self._prev:
+            self._prev = [q.copy(), q.copy()]
+        q1, q2 = self._prev[-1], self._prev[-2]
+        if self.steps == 1:
+            v = (q - q1) * self.fs
+        else:
+            v = (3.0 * q - 4.0 * q1 + q2) * (0.5 * self.fs)
+        self._prev = [q1, q.copy()]
+        return np.asarray(v)
 
 
 @dataclass(frozen=True, eq=False)

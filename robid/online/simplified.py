@@ -41,7 +41,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from jacobidiff import _validation as check
-from jacobidiff.streaming import DoubledRing
 
 from .loop import Array, BackwardDifference
 
@@ -335,9 +334,8 @@ class AdaptiveController:
         self._vel = BackwardDifference(self.estimator.fs, self.velocity_steps)
         self._eint = np.zeros(n)
         nw = self.estimator.n_window
-        # the windows of q and tau, read without copies (doubled ring buffers, SPEC §12)
-        self._q_window = DoubledRing(nw, (n,))
-        self._tau_window = DoubledRing(nw, (n,))
+        self._qbuf = np.zeros((nw, n))
+        self._tbuf = np.zeros((nw, n))
         self._count = 0
         self.history_t: list[float] = []
         self.history_M: list[Array] = []
@@ -347,12 +345,13 @@ class AdaptiveController:
                 ) -> Array:
         """Update the estimate (when due) and return the torque of sample ``k``."""
         nw = self.estimator.n_window
-        self._q_window.append(q_meas)
-        self._tau_window.append(0.0)  # weight g(t) = 0: the torque being computed
+        self._qbuf = np.roll(self._qbuf, -1, axis=0)
+        self._qbuf[-1] = q_meas
+        self._tbuf = np.roll(self._tbuf, -1, axis=0)
+        self._tbuf[-1] = 0.0          # weight g(t) = 0: the torque being computed
         self._count += 1
         if self._count >= nw and (self._count - nw) % self.update_every == 0:
-            self.estimate = self.estimator.step(self.estimate, self._q_window.window,
-                                                self._tau_window.window)
+            self.estimate = self.estimator.step(self.estimate, self._qbuf, self._tbuf)
         self.history_t.append(t)
         self.history_M.append(self.estimate.M.copy())
         self.history_N.append(self.estimate.N0.copy())
@@ -364,7 +363,7 @@ class AdaptiveController:
 
     def observe_torque(self, k: int, tau_meas: Array) -> None:
         """Store the measured torque of the sample just computed."""
-        self._tau_window.replace_newest(tau_meas)
+        self._tbuf[-1] = tau_meas
 
     def history(self) -> tuple[Array, Array, Array]:
         """``(t, M_hat, N_hat)`` used at every sample: shapes (s,), (s, n, n), (s, n)."""
